@@ -284,34 +284,59 @@ impl Layout {
     /// Multilinear interpolation of every table of the grid into `out` (length `width`):
     /// gathers the 2^n corners of the bracketing cell, then collapses them one axis at a
     /// time (2^n - 1 linear interpolations per table).
+    ///
+    /// The tables' values at one grid point sit side by side, so each corner of the cell is
+    /// one contiguous run of `width` values: the one-, two- and three-axis cases that aero
+    /// data are made of slice those runs once and sweep all tables together (straight-line
+    /// code the compiler vectorises, no per-value bounds checks); more axes take the general
+    /// collapse.
     #[inline]
     fn interpolate(&self, values: &[f64], brackets: &[Bracket], out: &mut [f64]) {
         let mut base = 0;
         for (k, b) in brackets.iter().enumerate() {
             base += b.index * self.strides[k];
         }
+        let w = self.width;
+        let out = &mut out[..w];
         let o = &self.corner_offsets;
+        // Each corner sliced to exactly `w` values, so the sweeps index without checks.
+        let corner = |c: usize| &values[base + o[c]..][..w];
         let lerp = |a: f64, b: f64, f: f64| a + f * (b - a);
-        // Straight-line code for the one-, two- and three-axis tables that aero data are
-        // made of; the general collapse below for more axes.
-        for (j, y) in out.iter_mut().enumerate().take(self.width) {
-            let v = &values[base + j..];
-            *y = match brackets {
-                [x] => lerp(v[0], v[o[1]], x.fraction),
-                [x, y] => {
-                    let lo = lerp(v[0], v[o[1]], x.fraction);
-                    let hi = lerp(v[o[2]], v[o[3]], x.fraction);
-                    lerp(lo, hi, y.fraction)
+        match brackets {
+            [x] => {
+                let (c0, c1) = (corner(0), corner(1));
+                let f = x.fraction;
+                for j in 0..w {
+                    out[j] = lerp(c0[j], c1[j], f);
                 }
-                [x, y, z] => {
-                    let (fx, fy) = (x.fraction, y.fraction);
-                    let a = lerp(lerp(v[0], v[o[1]], fx), lerp(v[o[2]], v[o[3]], fx), fy);
-                    let b = lerp(lerp(v[o[4]], v[o[5]], fx), lerp(v[o[6]], v[o[7]], fx), fy);
-                    lerp(a, b, z.fraction)
+            }
+            [x, y] => {
+                let (c0, c1, c2, c3) = (corner(0), corner(1), corner(2), corner(3));
+                let (fx, fy) = (x.fraction, y.fraction);
+                for j in 0..w {
+                    out[j] = lerp(lerp(c0[j], c1[j], fx), lerp(c2[j], c3[j], fx), fy);
                 }
-                _ if brackets.len() <= 4 => self.collapse::<16>(v, brackets),
-                _ => self.collapse::<{ 1 << MAX_AXES }>(v, brackets),
-            };
+            }
+            [x, y, z] => {
+                let (c0, c1, c2, c3) = (corner(0), corner(1), corner(2), corner(3));
+                let (c4, c5, c6, c7) = (corner(4), corner(5), corner(6), corner(7));
+                let (fx, fy, fz) = (x.fraction, y.fraction, z.fraction);
+                for j in 0..w {
+                    let a = lerp(lerp(c0[j], c1[j], fx), lerp(c2[j], c3[j], fx), fy);
+                    let b = lerp(lerp(c4[j], c5[j], fx), lerp(c6[j], c7[j], fx), fy);
+                    out[j] = lerp(a, b, fz);
+                }
+            }
+            _ => {
+                for (j, y) in out.iter_mut().enumerate() {
+                    let v = &values[base + j..];
+                    *y = if brackets.len() <= 4 {
+                        self.collapse::<16>(v, brackets)
+                    } else {
+                        self.collapse::<{ 1 << MAX_AXES }>(v, brackets)
+                    };
+                }
+            }
         }
     }
 

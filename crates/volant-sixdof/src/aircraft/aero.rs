@@ -71,7 +71,10 @@ pub const MAX_TABLE_TERMS: usize = 64;
 /// the others are dimensionless.
 pub const BUILTIN_VARIABLES: [&str; 6] = ["mach", "alpha", "beta", "pbar", "qbar", "rbar"];
 const N_BUILTIN: usize = BUILTIN_VARIABLES.len();
-const MAX_SLOTS: usize = N_BUILTIN + MAX_CONTROLS + MAX_MIXES;
+const MAX_SLOTS: usize = N_BUILTIN + MAX_CONTROLS + MAX_MIXES + 1;
+/// The slot that always holds 1: the multiplier of a term without a multiplying variable,
+/// so that every term is `value * slot` with no branch.
+const ONE_SLOT: usize = MAX_SLOTS - 1;
 
 /// Whether a built-in variable is an angle (its references carry `_deg` or `_rad`).
 pub fn builtin_is_angle(name: &str) -> bool {
@@ -290,24 +293,15 @@ enum RtKind {
 }
 
 /// One term as the evaluation loop reads it: the coefficient it adds to, where its value
-/// comes from and the slot of its multiplying variable ([`NO_SLOT`] for none). Built from
-/// the [`RtTerm`]s, which keep the names and axes for error reports.
+/// comes from (a table's index in the groups' output, or a constant) and the slot of its
+/// multiplying variable ([`ONE_SLOT`] for none). Built from the [`RtTerm`]s, which keep
+/// the names and axes for error reports.
 #[derive(Debug, Clone, Copy)]
-struct FlatTerm {
+struct FlatTerm<V> {
     coefficient: usize,
-    value: FlatValue,
+    value: V,
     multiply: usize,
 }
-
-#[derive(Debug, Clone, Copy)]
-enum FlatValue {
-    Constant(f64),
-    /// Index in the table groups' output.
-    Table(usize),
-}
-
-/// [`FlatTerm::multiply`] of a term without a multiplying variable.
-const NO_SLOT: usize = usize::MAX;
 
 /// The table terms over one combination of distinct axes, evaluated together; their
 /// values are outputs `offset..offset + width` of the groups' output.
@@ -325,15 +319,18 @@ pub struct Aero {
     force_axes: ForceAxes,
     /// Terms per coefficient.
     terms: [Vec<RtTerm>; 6],
-    /// The terms in evaluation order, compact.
-    flat: Vec<FlatTerm>,
+    /// The table terms, compact, by coefficient.
+    table_terms: Vec<FlatTerm<usize>>,
+    /// The constant terms, compact, by coefficient.
+    constant_terms: Vec<FlatTerm<f64>>,
     /// Distinct axes and the slot of their variable.
     axes: Vec<(Axis, usize)>,
     /// Table terms grouped by their axes.
     groups: Vec<TableGroup>,
     n_controls: usize,
-    /// Per mix: `(control slot, weight)` pairs, fixed size.
-    mixes: Vec<Vec<(usize, f64)>>,
+    /// The mixes as `(mix slot, control slot, weight)`: each mix is the weighted sum of
+    /// its controls.
+    mixes: Vec<(usize, usize, f64)>,
     reference: ReferenceGeometry,
     /// `r_ref - r_cg`, body axes, m.
     ref_from_cg_m: Vector3<f64>,
@@ -416,18 +413,17 @@ impl Aero {
             ));
         }
         let mut mixes = Vec::new();
-        for m in &controls.mixes {
-            let mut w = Vec::new();
+        for (j, m) in controls.mixes.iter().enumerate() {
+            let slot = N_BUILTIN + controls.inputs.len() + j;
             for (c, k) in &m.weights {
                 match controls.inputs.iter().position(|n| n == c) {
-                    Some(i) => w.push((N_BUILTIN + i, *k)),
+                    Some(i) => mixes.push((slot, N_BUILTIN + i, *k)),
                     None => problems.push(Problem::new(
                         format!("controls.mix.{}.{c}", m.name),
                         format!("'{c}' is not a control input"),
                     )),
                 }
             }
-            mixes.push(w);
         }
         let names = aero.force_axes.coefficient_names();
         let mut axes: Vec<(Axis, usize)> = Vec::new();
@@ -535,24 +531,32 @@ impl Aero {
                 *output = output_of[*output];
             }
         }
-        let flat = terms
+        let mut table_terms = Vec::new();
+        let mut constant_terms = Vec::new();
+        for (coefficient, t) in terms
             .iter()
             .enumerate()
-            .flat_map(|(k, list)| {
-                list.iter().map(move |t| FlatTerm {
-                    coefficient: k,
-                    value: match t.kind {
-                        RtKind::Constant(c) => FlatValue::Constant(c),
-                        RtKind::Table { output, .. } => FlatValue::Table(output),
-                    },
-                    multiply: t.multiply.unwrap_or(NO_SLOT),
-                })
-            })
-            .collect();
+            .flat_map(|(k, list)| list.iter().map(move |t| (k, t)))
+        {
+            let multiply = t.multiply.unwrap_or(ONE_SLOT);
+            match t.kind {
+                RtKind::Constant(value) => constant_terms.push(FlatTerm {
+                    coefficient,
+                    value,
+                    multiply,
+                }),
+                RtKind::Table { output, .. } => table_terms.push(FlatTerm {
+                    coefficient,
+                    value: output,
+                    multiply,
+                }),
+            }
+        }
         Ok(Self {
             force_axes: aero.force_axes,
             terms,
-            flat,
+            table_terms,
+            constant_terms,
             axes,
             groups,
             n_controls: controls.inputs.len(),
@@ -622,10 +626,10 @@ impl Aero {
         s[..N_BUILTIN].copy_from_slice(&[v.mach, v.alpha_rad, v.beta_rad, v.pbar, v.qbar, v.rbar]);
         let n = self.n_controls.min(MAX_CONTROLS);
         s[N_BUILTIN..N_BUILTIN + n].copy_from_slice(&v.controls_rad[..n]);
-        let base = N_BUILTIN + n;
-        for (i, m) in self.mixes.iter().enumerate() {
-            s[base + i] = m.iter().map(|&(slot, w)| w * s[slot]).sum();
+        for &(mix, control, w) in &self.mixes {
+            s[mix] += w * s[control];
         }
+        s[ONE_SLOT] = 1.0;
         s
     }
 
@@ -660,65 +664,55 @@ impl Aero {
         on_error: &mut dyn FnMut(&str, TableError),
     ) -> Coefficients {
         let s = self.slots(vars);
+        // A failed bracket (input outside an `error`-policy axis, or NaN) gets a NaN
+        // fraction: every table over that axis interpolates to NaN, and so does every
+        // coefficient that uses one of them.
         let mut brackets = [Bracket::default(); MAX_DISTINCT_AXES];
-        let mut ok = [true; MAX_DISTINCT_AXES];
-        for (k, (axis, slot)) in self.axes.iter().enumerate().take(MAX_DISTINCT_AXES) {
-            match axis.bracket(s[*slot]) {
-                Ok(b) => brackets[k] = b,
-                Err(_) => ok[k] = false,
-            }
+        let mut all_bracketed = true;
+        for ((axis, slot), b) in self.axes.iter().zip(brackets.iter_mut()) {
+            *b = axis.bracket(s[*slot]).unwrap_or_else(|_| {
+                all_bracketed = false;
+                Bracket {
+                    index: 0,
+                    fraction: f64::NAN,
+                }
+            });
         }
-        let mut table_values = [f64::NAN; MAX_TABLE_TERMS];
+        let mut table_values = [0.0; MAX_TABLE_TERMS];
         let mut local = [Bracket::default(); MAX_AXES];
         for g in &self.groups {
             let n = g.set.axes().len();
-            let mut good = true;
-            for j in 0..n {
-                good &= ok[g.axes[j]];
-                local[j] = brackets[g.axes[j]];
+            for (l, &a) in local.iter_mut().zip(&g.axes[..n]) {
+                *l = brackets[a];
             }
-            if good {
-                // Brackets come from axes equal to the set's: cannot fail (NaN if it did).
-                let out = &mut table_values[g.offset..g.offset + g.set.width()];
-                let _ = g.set.eval_brackets_into(&local[..n], out);
+            let out = &mut table_values[g.offset..g.offset + g.set.width()];
+            // Brackets come from axes equal to the set's: cannot fail (NaN if it did).
+            if g.set.eval_brackets_into(&local[..n], out).is_err() {
+                out.fill(f64::NAN);
             }
         }
-        // A table whose inputs were not all bracketed stays NaN, and so does every
-        // coefficient that uses it.
         let mut sums = [0.0; 6];
-        for t in &self.flat {
-            let v = match t.value {
-                FlatValue::Constant(c) => c,
-                FlatValue::Table(i) => table_values[i],
-            };
-            sums[t.coefficient] += if t.multiply == NO_SLOT {
-                v
-            } else {
-                v * s[t.multiply]
-            };
+        for t in &self.table_terms {
+            sums[t.coefficient] += table_values[t.value] * s[t.multiply];
         }
-        if !ok[..self.axes.len()].iter().all(|&b| b) {
-            self.report_errors(&s, &ok, on_error);
+        for t in &self.constant_terms {
+            sums[t.coefficient] += t.value * s[t.multiply];
+        }
+        if !all_bracketed {
+            self.report_errors(&s, on_error);
         }
         self.assemble(sums, vars.alpha_rad, vars.beta_rad)
     }
 
     /// Names every table term with an input outside an `error`-policy axis (or NaN), with
     /// the axis's error (the error path only).
-    fn report_errors(
-        &self,
-        s: &[f64; MAX_SLOTS],
-        ok: &[bool; MAX_DISTINCT_AXES],
-        on_error: &mut dyn FnMut(&str, TableError),
-    ) {
+    fn report_errors(&self, s: &[f64; MAX_SLOTS], on_error: &mut dyn FnMut(&str, TableError)) {
         for t in self.terms.iter().flatten() {
             if let RtKind::Table { axes, n_axes, .. } = &t.kind {
                 for &a in &axes[..*n_axes] {
-                    if !ok[a] {
-                        let (axis, slot) = &self.axes[a];
-                        if let Err(e) = axis.bracket(s[*slot]) {
-                            on_error(&t.path, e);
-                        }
+                    let (axis, slot) = &self.axes[a];
+                    if let Err(e) = axis.bracket(s[*slot]) {
+                        on_error(&t.path, e);
                     }
                 }
             }
