@@ -243,8 +243,11 @@ impl Actuator {
     }
 
     /// Writes the derivatives of the actuator block `x` for `command_rad` into `dxdt`,
-    /// with the limit scheme of the module comment. A NaN command propagates.
-    pub fn derivatives(&self, x: &[f64], command_rad: f64, dxdt: &mut [f64]) {
+    /// with the limit scheme of the module comment, and returns the block's output (the
+    /// same as [`Actuator::output`], which the vehicle needs in the same pass). A NaN
+    /// command propagates.
+    #[inline]
+    pub fn derivatives(&self, x: &[f64], command_rad: f64, dxdt: &mut [f64]) -> ActuatorOutput {
         let l = self.params.position_limit_rad;
         let r = self.params.rate_limit_rad_s;
         let pos_state = x[Self::POSITION];
@@ -266,10 +269,15 @@ impl Actuator {
         }
         dxdt[Self::POSITION] = rate;
         dxdt[Self::RATE] = acc;
+        ActuatorOutput {
+            position_rad: pos,
+            rate_rad_s: rate,
+        }
     }
 
     /// Projects the block `x` onto the limits: clamps position and rate, and zeroes a rate
     /// pointing outward at a stop. Call after each integration step.
+    #[inline]
     pub fn limit_state(&self, x: &mut [f64]) {
         let l = self.params.position_limit_rad;
         let r = self.params.rate_limit_rad_s;
@@ -283,6 +291,7 @@ impl Actuator {
     }
 
     /// The deflection and rate for the block `x`, within the limits.
+    #[inline]
     pub fn output(&self, x: &[f64]) -> ActuatorOutput {
         let mut y = [x[Self::POSITION], x[Self::RATE]];
         self.limit_state(&mut y);

@@ -263,9 +263,21 @@ impl System for AircraftModel {
     }
 
     fn derivatives(&self, _t: f64, x: &[f64], u: &[f64], dxdt: &mut [f64]) {
+        // The actuators first: their derivatives need only their states and commands, and
+        // the same pass gives the deflections the aerodynamics read.
+        let mut defl = [0.0; MAX_CONTROLS];
+        for (i, a) in self.actuators.iter().enumerate() {
+            let k = ACTUATORS + Actuator::N_STATES * i;
+            defl[i] = a
+                .derivatives(
+                    &x[k..k + Actuator::N_STATES],
+                    u[i],
+                    &mut dxdt[k..k + Actuator::N_STATES],
+                )
+                .position_rad;
+        }
         let s = BodyState::from_slice(x);
         let air = air_data(&s, &self.ambient(&s), &self.env.wind);
-        let defl = self.deflections(x);
         let (_, aero) = self.aero.evaluate_air(&air, &defl[..self.actuators.len()]);
         let e = &x[ENGINE..ENGINE + Engine::N_STATES];
         let eng = self.engine.output(e);
@@ -290,14 +302,6 @@ impl System for AircraftModel {
             u[self.throttle_input()],
             &mut dxdt[ENGINE..ENGINE + Engine::N_STATES],
         );
-        for (i, a) in self.actuators.iter().enumerate() {
-            let k = ACTUATORS + Actuator::N_STATES * i;
-            a.derivatives(
-                &x[k..k + Actuator::N_STATES],
-                u[i],
-                &mut dxdt[k..k + Actuator::N_STATES],
-            );
-        }
     }
 
     fn outputs(&self) -> Vec<Channel> {
