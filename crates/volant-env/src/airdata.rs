@@ -38,15 +38,24 @@ pub fn mach(true_airspeed_m_s: f64, speed_of_sound_m_s: f64) -> f64 {
 
 const EXPONENT: f64 = GAMMA / (GAMMA - 1.0);
 
+/// `x^(gamma / (gamma - 1))` = `x^3.5` for air's gamma of 1.4, as `x^3 sqrt(x)`: exact to
+/// rounding and a fraction of the cost of `powf`, which the traffic model's speed
+/// conversions would otherwise call several times per aircraft step.
+#[inline]
+fn pow_exponent(x: f64) -> f64 {
+    const { assert!(GAMMA == 1.4) };
+    x * x * x * x.sqrt()
+}
+
 /// Pitot impact pressure `qc = p_total - p` at static pressure `p_pa` and Mach `m`
 /// (isentropic below Mach 1, Rayleigh pitot formula above). `m` is taken as |m|.
 pub fn impact_pressure(p_pa: f64, m: f64) -> f64 {
     let m2 = m * m;
     let ratio = if m2 <= 1.0 {
-        (1.0 + 0.5 * (GAMMA - 1.0) * m2).powf(EXPONENT)
+        pow_exponent(1.0 + 0.5 * (GAMMA - 1.0) * m2)
     } else {
         let g = GAMMA;
-        ((g + 1.0).powi(2) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0))).powf(EXPONENT)
+        pow_exponent((g + 1.0).powi(2) * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0)))
             * ((1.0 - g + 2.0 * g * m2) / (g + 1.0))
     };
     p_pa * (ratio - 1.0)
