@@ -146,8 +146,9 @@ fn vv1_constant_ias_climb() {
 }
 
 /// V&V-2 (12.1, Figure 12.3): 300 KIAS descent 30,000 -> 10,000 ft. Held within 1.5 kt
-/// from 90 s after the command to the level-off and within 2.5 kt through it (the thrust
-/// spools up from idle; measured 1.54 kt), ending within 0.5 kt; the initiation dip is
+/// from 90 s after the command to the level-off and within 1 kt through it (measured
+/// 0.13 kt with the Region 7 thrust feed-forward; 1.54 kt without it, while the thrust
+/// spooled up from idle), ending within 0.5 kt; the initiation dip is
 /// within the seed's 1.5 kt (measured 0.27 kt with the speed loop's thrust feed-forward,
 /// 5.5 kt without). Mach 0.791 -> 0.541.
 #[test]
@@ -167,7 +168,7 @@ fn vv2_constant_ias_descent() {
     );
     assert!(held < 1.5, "{held}");
     assert!(initiation < 1.5, "{initiation}");
-    assert!(level < 2.5, "{level}");
+    assert!(level < 1.0, "{level}");
     assert!((last["ias_kt"] - 300.0).abs() < 0.5);
     assert!((rows[0]["mach"] - 0.791).abs() < 0.001);
     assert!((last["mach"] - 0.541).abs() < 0.001);
@@ -175,8 +176,11 @@ fn vv2_constant_ias_descent() {
 
 /// V&V-3 (12.2, Figure 12.4): M0.76/320 kt descent from FL300. Mach is held (within 0.003
 /// from the command, initiation included; measured 0.0008) down to the crossover, the IAS reaches 320 kt within 300 ft of the
-/// 24,913 ft crossover, is then held within 1.5 kt to the level-off and within 2.5 kt
-/// through it (measured 1.85 kt while the thrust spools up from idle), and the level-off at
+/// 24,913 ft crossover, is then held within 1 kt to the level-off (measured 0.67 kt: 0.67 kt
+/// short at the first row past 319 kt, then 0.61 kt over after the switch; 2.3 kt over
+/// without the speed loop's switch term) and within 1 kt
+/// through it (measured 0.14 kt; 1.83 kt without the Region 7 thrust feed-forward, while
+/// the thrust spooled up from idle), and the level-off at
 /// 10,000 ft has no overshoot beyond 100 ft, ending within 20 ft and 1.5 kt.
 #[test]
 fn vv3_mach_cas_descent_crosses_over_near_24900_ft() {
@@ -193,13 +197,13 @@ fn vv3_mach_cas_descent_crosses_over_near_24900_ft() {
     let mach_err = max_over(rows, 10.0, t_x - 1.0, |r| (r["mach"] - 0.76).abs());
     assert!(mach_err < 0.003, "{mach_err}");
     let t_level = level_off(rows, 10.0);
-    let ias_err = max_over(rows, t_x + 60.0, t_level, |r| (r["ias_kt"] - 320.0).abs());
+    let ias_err = max_over(rows, t_x, t_level, |r| (r["ias_kt"] - 320.0).abs());
     let level = max_over(rows, t_level, 900.0, |r| (r["ias_kt"] - 320.0).abs());
     eprintln!(
         "V&V-3: Mach err {mach_err:.4}, IAS err after crossover {ias_err:.2} kt, level-off {level:.2} kt"
     );
-    assert!(ias_err < 1.5, "{ias_err}");
-    assert!(level < 2.5, "{level}");
+    assert!(ias_err < 1.0, "{ias_err}");
+    assert!(level < 1.0, "{level}");
     let last = rows.last().unwrap();
     assert!((last["altitude_ft"] - 10_000.0).abs() < 20.0);
     assert!(overshoot_ft(rows, 30_000.0, 10_000.0) < 100.0);
@@ -227,7 +231,8 @@ fn cas_mach_climb_ends_at_mach() {
 
 /// V&V-4..7 (12.3, Figures 12.5-12.8): level speed changes. Each ends at its speed (IAS
 /// within 1.5 kt, Mach within 0.003) and holds it for the last 100 s; the altitude drifts
-/// less than 60 ft (the seed reports about 10 ft; measured 30, 47, 34, 19 ft).
+/// less than 20 ft (the seed reports about 10 ft; measured 11.8, 6.6, 14.6, 3.4 ft with the
+/// C_L feed-forward of Regions 2 and 5, 30, 47, 34, 19 ft without it).
 #[test]
 fn vv4_to_vv7_level_speed_changes() {
     let dir = tmp();
@@ -241,7 +246,7 @@ fn vv4_to_vv7_level_speed_changes() {
         let rows = &r.tracks[id];
         let drift = max_over(rows, 0.0, 400.0, |r| (r["altitude_ft"] - h).abs());
         eprintln!("{id}: altitude drift {drift:.1} ft");
-        assert!(drift < 60.0, "{id}: {drift}");
+        assert!(drift < 20.0, "{id}: {drift}");
         if let Some(v) = ias {
             let err = max_over(rows, 300.0, 400.0, |r| (r["ias_kt"] - v).abs());
             assert!(err < 1.5, "{id}: {err}");

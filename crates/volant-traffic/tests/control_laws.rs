@@ -146,13 +146,14 @@ fn dc9_altitude_changes_end_within_20_ft_without_overshoot() {
         assert!(run.iter().any(|s| s.region == climb_region), "{target_ft}");
         assert_eq!(last.region, Region::SteadyLevel);
         // The IAS is held within 1.5 kt through the climb or descent and the level-off
-        // (section 5.2.1.4.6-7; measured 1.37 kt and 1.33 kt, the worst at the level-off,
-        // with the thrust feed-forward of the speed loop).
+        // (section 5.2.1.4.6-7; measured 0.46 kt both ways with the thrust feed-forwards of
+        // the speed loop and of Region 7; 1.37 kt and 1.33 kt, the worst at the level-off,
+        // without the Region 7 one). Checked to 1 kt.
         let worst = run
             .iter()
             .map(|s| (s.kias - 276.0).abs())
             .fold(0.0, f64::max);
-        assert!(worst < 1.5, "{target_ft}: IAS off by {worst} kt");
+        assert!(worst < 1.0, "{target_ft}: IAS off by {worst} kt");
         eprintln!(
             "{target_ft}: end {:.2} ft, overshoot {over:.2} ft, worst IAS {worst:.2} kt",
             last.h_ft
@@ -202,10 +203,11 @@ fn every_type_captures_altitude() {
 /// issue's 1.5 kt hold: the DC-9 at 15,000 ft changes IAS by +-24 kt. Capture is the last
 /// entry into the +-1.5 kt band; it must come within 90 s (24 s of ramp plus the spool lag
 /// of section 5.3), and the speed then stays in the band for the 5 minutes that follow. The
-/// altitude stays within 30 ft (section 12.3 reports about 10 ft of drift) and the speed
+/// altitude stays within 20 ft (section 12.3 reports about 10 ft of drift) and the speed
 /// overshoots the command by less than 3 kt (the thrust cannot spool down faster than eq
-/// 5.30 allows). Measured: +24 kt overshoots by 2.5 kt, captured at 41.5 s; -24 kt by 1.9 kt at
-/// 46 s; altitude drift 20-23 ft.
+/// 5.30 allows). Measured: +24 kt overshoots by 2.4 kt, captured at 40.5 s; -24 kt by 1.8 kt at
+/// 44.5 s; altitude drift 9.1 and 12.8 ft with the C_L feed-forward of Regions 2 and 5
+/// (20-23 ft without it).
 #[test]
 fn ias_change_is_captured_and_then_held_within_1_5_kt() {
     for target in [300.0, 252.0] {
@@ -229,7 +231,7 @@ fn ias_change_is_captured_and_then_held_within_1_5_kt() {
             "{target}: captured at {captured_at} s, overshoot {over:.2} kt, drift {drift:.1} ft"
         );
         assert!(captured_at < 90.0, "{target}: captured at {captured_at} s");
-        assert!(drift < 30.0, "{target}: altitude drift {drift} ft");
+        assert!(drift < 20.0, "{target}: altitude drift {drift} ft");
         assert!(over < 3.0, "{target}: overshoot {over} kt");
         let accel_region = if target > 276.0 {
             Region::LevelAccelerate
@@ -243,10 +245,10 @@ fn ias_change_is_captured_and_then_held_within_1_5_kt() {
 /// Chapter 12.3 (V&V-4/5, digest seed003-ch7-12 section 6.3): at 10,000 ft the MD-80 class
 /// aircraft (130,000 lb) decelerates 350 -> 250 kt and accelerates 250 -> 350 kt, holding
 /// altitude ("on the order of 10 ft" of drift). Checked: the speed ends within 1.5 kt, the
-/// altitude stays within 60 ft (measured 30 ft decelerating, 47 ft accelerating: the
-/// h'-only PI loop of section 4.4.1 lags the C_L ramp a speed change needs, so this is more
-/// than the seed's 10 ft), and the deceleration is done at idle (Region 5), the
-/// acceleration at full thrust (Region 2).
+/// altitude stays within 20 ft (measured 11.8 ft decelerating, 6.6 ft accelerating, with the
+/// lift-balance C_L feed-forward of Regions 2 and 5; 30 and 47 ft without it, when the
+/// h'-only PI loop of section 4.4.1 had to follow the C_L ramp a speed change needs), and
+/// the deceleration is done at idle (Region 5), the acceleration at full thrust (Region 2).
 #[test]
 fn chapter_12_3_speed_changes_at_10000_ft() {
     for (from, to) in [(330.0, 250.0), (250.0, 330.0)] {
@@ -265,7 +267,7 @@ fn chapter_12_3_speed_changes_at_10000_ft() {
         let last = run.last().unwrap();
         eprintln!("{from}->{to}: end {:.2} kt, drift {drift:.1} ft", last.kias);
         assert!((last.kias - to).abs() < 1.5, "{from}->{to}: {}", last.kias);
-        assert!(drift < 60.0, "{from}->{to}: {drift} ft");
+        assert!(drift < 20.0, "{from}->{to}: {drift} ft");
         let r = if to > from {
             Region::LevelAccelerate
         } else {
@@ -297,11 +299,13 @@ fn crossover_ft(m: f64, kcas: f64) -> f64 {
 /// M0.76 through the descent initiation (measured 0.0008 with the speed loop's thrust
 /// feed-forward; 0.011 without it, while the thrust spools to idle over 16 s) and after
 /// it (after 60 s); the IAS stays
-/// within 2.5 kt of 320 after the switch and within 1.5 kt from 60 s after it until the
-/// level-off, within 2.5 kt through the level-off (the thrust spools up from idle) and ends
+/// within 1 kt of 320 after the switch (measured 0.60 kt with the switch term of the speed
+/// loop; 2.3 kt without it) and within 0.5 kt from 60 s after it until the level-off
+/// (0.09 kt), within 1 kt through the level-off (0.13 kt with the Region 7 thrust
+/// feed-forward; 1.8 kt without it, while the thrust spooled up from idle) and ends
 /// within 0.5 kt;
 /// and it levels at 10,000 ft with no overshoot beyond 100 ft, keeping 320 kt. Measured: the
-/// switch at 24,886 ft (27 ft from the crossover), level-off overshoot 0 ft.
+/// switch at 24,892 ft (21 ft from the crossover), level-off overshoot 0 ft.
 #[test]
 fn mach_cas_descent_crosses_over_near_24900_ft() {
     let x_ft = crossover_ft(0.76, 320.0);
@@ -363,11 +367,11 @@ fn mach_cas_descent_crosses_over_near_24900_ft() {
         .map(|s| (s.kias - 320.0).abs())
         .fold(0.0, f64::max);
     eprintln!("IAS err through level-off {ias_err_level:.2} kt");
-    assert!(ias_err_level < 2.5, "{ias_err_level}");
+    assert!(ias_err_level < 1.0, "{ias_err_level}");
     assert!((run.last().unwrap().kias - 320.0).abs() < 0.5);
     eprintln!("Mach err {mach_err:.4}, IAS err {ias_err:.2} kt, after 60 s {ias_err_late:.2} kt");
-    assert!(ias_err < 2.5, "{ias_err}");
-    assert!(ias_err_late < 1.5, "{ias_err_late}");
+    assert!(ias_err < 1.0, "{ias_err}");
+    assert!(ias_err_late < 0.5, "{ias_err_late}");
     let last = run.last().unwrap();
     assert!((last.h_ft - 10_000.0).abs() < 20.0, "{}", last.h_ft);
     assert!(overshoot_ft(&run, 30_000.0, 10_000.0) < 100.0);

@@ -49,6 +49,32 @@
 //!   correction, not the seed's printed law; at entry `h'_ff = 0` and the transfer stays
 //!   bumpless; the other regions (no `k_b14`) are unchanged. Measured: +0.55 kt in the
 //!   climb, -0.27 kt in the descent.
+//! - **Speed-mode switch in Regions 3 and 6 (the Mach/CAS crossover, section 12.2).** At a
+//!   switch between Mach and IAS the steady climb rate the same thrust minus drag sustains
+//!   changes by the ratio of the energy ratios, `(1 + ER_old) / (1 + ER_new)` (0.72 from
+//!   M0.76 to 320 KCAS at 24,900 ft: the descent has to flatten from 3,440 to about
+//!   2,480 ft/min). With the damping still referenced to the old rate, the speed integral
+//!   alone had to bend the path, and the IAS overshot 320 kt by 2.3 kt, 15 s after the
+//!   switch. Here the damping reference also moves by `h'_switch ((1 + ER_old) / (1 +
+//!   ER_new) - 1)`, entered through a first-order lag of [`SWITCH_RATE_TAU_S`] so that it is
+//!   zero at the switch (the transfer stays bumpless). Not in the seed (section 12.2 only
+//!   asks for "no undesirable transients"); measured: the overshoot is 0.61 kt.
+//! - **C_L feed-forward in Regions 2 and 5 (level speed changes, section 12.3).** Eq 5.2
+//!   flies C_L on h' alone; a speed change at constant altitude needs C_L to follow
+//!   `W / (q S)` as q changes (0.52 -> 0.30 from 250 to 330 kt at 10,000 ft and
+//!   130,000 lb), and the PI of section 4.4.1 only follows that ramp with a lag, which made
+//!   19-47 ft of drift against the seed's "about 10 ft". Here C_L = `W / (q S)` + the eq
+//!   5.2 law, whose integrator is set bumplessly for the sum, so the PI only trims the
+//!   residual (the bank of a turn, the flight path). Measured drift: 3-15 ft.
+//! - **Thrust feed-forward in Regions 7 and 8.** Eqs 5.5-5.6 fly thrust on speed alone, so
+//!   at a level-off from an idle descent the thrust only rose once the speed had fallen
+//!   (1.54 kt low in V&V-2, 1.83 kt in V&V-3). Here T = `W (1 + ER) h' / V` (the thrust that
+//!   holds the speed at the present climb rate, with ER of the speed mode flown) + the eq
+//!   5.5-5.6 law, its integrator set bumplessly for the sum; in level flight the term is
+//!   zero. It follows the actual h' rather than eq 5.7's desired one: the desired rate steps
+//!   at the 70 ft K_h reset (Fig 5.3) and made 0.48 kt in the V&V-1 level-off, the actual
+//!   rate 0.25 kt. Not in the seed; measured through the level-offs: 0.13 kt (V&V-2),
+//!   0.14 kt (V&V-3).
 //! - **Energy share (eq 5.20)** uses the thrust actually applied (spooling) and the drag at
 //!   the previous step's C_L.
 
@@ -74,6 +100,14 @@ pub const ER_CLIMB_ACCELERATE: f64 = 2.3;
 pub const ER_DESCEND_DECELERATE: f64 = 1.0;
 /// The constant rate of Regions 25 and 55, 500 ft/min (sections 5.2.1.4.3 and 5.2.1.4.5).
 pub const REGION_25_55_RATE_M_S: f64 = 500.0 * M_S_PER_FT_MIN;
+
+/// Time constant with which the climb-rate change of a speed-mode switch enters the speed
+/// loop's h' damping, s (module docs, "Speed-mode switch"): 1/omega of the chapter 6
+/// phugoid target (omega = 0.25 rad/s, section 6.4). Measured on V&V-3 (the IAS overshoot
+/// past 320 kt after the switch): 0.28 kt at 2 s, 0.46 kt at 3 s, 0.61 kt at 4 s, 0.73 kt at
+/// 5 s, 1.01 kt at 8 s, 1.25 kt at 12 s; at 2 s the switch makes the largest C_L change of
+/// the run (0.057 in one second).
+pub const SWITCH_RATE_TAU_S: f64 = 4.0;
 
 /// The commanded speed (chapter 5's V_IAS,c or M_c, or the Mach/CAS pair of section 12.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,6 +271,10 @@ pub struct LongitudinalControl {
     /// The thrust applied when the present region was entered: the base of the thrust
     /// feed-forward into the speed loop's h' damping (module docs, "Thrust feed-forward").
     entry_thrust_n: f64,
+    /// The change of the steady climb rate a Mach/IAS switch inside a speed-loop region asks
+    /// for, m/s (module docs, "Speed-mode switch"), and the part of it applied so far.
+    switch_rate_target_m_s: f64,
+    switch_rate_m_s: f64,
     vertical_speed_active: bool,
     reenter: bool,
 }
@@ -256,6 +294,8 @@ impl LongitudinalControl {
             cl,
             thrust_n,
             entry_thrust_n: thrust_n,
+            switch_rate_target_m_s: 0.0,
+            switch_rate_m_s: 0.0,
             vertical_speed_active: false,
             reenter: true,
         }
@@ -345,6 +385,17 @@ impl LongitudinalControl {
 
         let entering = self.reenter || region != self.region || mode != self.mode;
         if entering {
+            // A Mach/IAS switch inside a speed-loop region (the Mach/CAS crossover): the
+            // steady climb rate at the region's thrust scales by (1 + ER_old) / (1 + ER_new).
+            let switch = !self.reenter && region == self.region && mode != self.mode;
+            self.switch_rate_target_m_s = if switch && region.lift_loop() == LiftLoop::Speed {
+                let er_old = capture::constant_speed_energy_ratio(self.mode, mach, air.pressure_pa);
+                let er_new = capture::constant_speed_energy_ratio(mode, mach, air.pressure_pa);
+                hdot * ((1.0 + er_old) / (1.0 + er_new) - 1.0)
+            } else {
+                0.0
+            };
+            self.switch_rate_m_s = 0.0;
             self.entry_thrust_n = self.thrust_n;
             self.speed_desired = y[col];
             if region.captures_altitude() {
@@ -378,15 +429,32 @@ impl LongitudinalControl {
         self.climb_rate_desired_m_s = hdot_d;
 
         // The speed loop's h' damping acts on h' less the climb rate the region's own thrust
-        // change since entry sustains at constant speed (see `entry_thrust_n`).
+        // change since entry sustains at constant speed (see `entry_thrust_n`), less the
+        // part applied so far of the change a speed-mode switch asks for.
+        let er = capture::constant_speed_energy_ratio(mode, mach, air.pressure_pa);
+        let weight_n = mass_kg * STANDARD_GRAVITY_M_S2;
         let hdot_ff = match region.lift_loop() {
             LiftLoop::Speed => {
-                let er = capture::constant_speed_energy_ratio(mode, mach, air.pressure_pa);
-                (self.thrust_n - self.entry_thrust_n) * tas_m_s
-                    / (mass_kg * STANDARD_GRAVITY_M_S2 * (1.0 + er))
+                (self.thrust_n - self.entry_thrust_n) * tas_m_s / (weight_n * (1.0 + er))
+                    + self.switch_rate_m_s
             }
             _ => 0.0,
         };
+        // Feed-forwards of the level regions (module docs): C_L for L = W in Regions 2 and
+        // 5, thrust for the present climb rate at constant speed in Regions 7 and 8.
+        let q = airdata::dynamic_pressure(air.density_kg_m3, tas_m_s);
+        let u_ff = [
+            match region {
+                Region::LevelAccelerate | Region::LevelDecelerate => {
+                    weight_n / (q * laws.wing_area_m2)
+                }
+                _ => 0.0,
+            },
+            match region.lift_loop() {
+                LiftLoop::AltitudeRateWithThrustOnSpeed => weight_n * (1.0 + er) * hdot / tas_m_s,
+                _ => 0.0,
+            },
+        ];
         let mut y = y;
         y[3] -= hdot_ff;
         let mut yd = y;
@@ -398,9 +466,12 @@ impl LongitudinalControl {
             LiftLoop::AltitudeRateWithThrustOnSpeed => &laws.level[col],
         };
         if entering {
-            self.integrators = bumpless_integrators(gains, [self.cl, self.thrust_n], &yd, &y);
+            self.integrators =
+                bumpless_integrators(gains, [self.cl - u_ff[0], self.thrust_n - u_ff[1]], &yd, &y);
         }
-        let u = general_control_law(gains, &mut self.integrators, &yd, &y, dt_s);
+        let mut u = general_control_law(gains, &mut self.integrators, &yd, &y, dt_s);
+        u[0] += u_ff[0];
+        u[1] += u_ff[1];
 
         // Limits: C_L in [cl_min, cl_max]; thrust in [idle, T_max], then the spool rate
         // (eq 5.30).
@@ -421,7 +492,7 @@ impl LongitudinalControl {
         let cl_limited = u[0] < laws.cl_min || u[0] > laws.cl_max;
         let thrust_limited = throttle == Throttle::Modulated && (thrust - u[1]).abs() > 1e-9;
         if cl_limited || thrust_limited {
-            let back = bumpless_integrators(gains, [cl, thrust], &yd, &y);
+            let back = bumpless_integrators(gains, [cl - u_ff[0], thrust - u_ff[1]], &yd, &y);
             if cl_limited {
                 self.integrators[0] = back[0];
             }
@@ -430,11 +501,113 @@ impl LongitudinalControl {
             }
         }
 
+        self.switch_rate_m_s += (self.switch_rate_target_m_s - self.switch_rate_m_s)
+            * (dt_s / SWITCH_RATE_TAU_S).min(1.0);
         self.region = region;
         self.mode = mode;
         self.reenter = false;
         self.cl = cl;
         self.thrust_n = thrust;
         [cl, thrust]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use volant_env::Atmosphere;
+    use volant_env::atmosphere::StandardDay;
+    use volant_math::units::{M_PER_FT, M_S_PER_KT};
+
+    const DT: f64 = 0.5;
+
+    fn dc9() -> (LongitudinalLaws, f64) {
+        let ty = AircraftType::builtin("dc9").unwrap();
+        (LongitudinalLaws::new(&ty).unwrap(), ty.mass.reference_kg)
+    }
+
+    fn air(h_m: f64) -> AtmosphereState {
+        StandardDay.state(h_m).unwrap()
+    }
+
+    /// Entering a region through each feed-forward (the C_L one of Regions 2/5, the thrust
+    /// one of Region 7 at a level-off, the switch term of the Mach/CAS crossover) is
+    /// bumpless: with the state unchanged, the first output of the new region is the last
+    /// output of the old one (the speed and climb-rate errors are zero, so the integral
+    /// step adds nothing).
+    #[test]
+    fn feed_forwards_enter_bumplessly() {
+        let (laws, m) = dc9();
+        let h = 10_000.0 * M_PER_FT;
+        let a = air(h);
+        let v = airdata::tas_from_cas(300.0 * M_S_PER_KT, &a);
+        let q = airdata::dynamic_pressure(a.density_kg_m3, v);
+        let w = m * STANDARD_GRAVITY_M_S2;
+
+        // Level at 300 KIAS, then a 330 kt command: Region 2, C_L feed-forward W / (q S).
+        let cl0 = w / (q * laws.wing_area_m2);
+        let t0 = q * laws.wing_area_m2 * laws.polar.cd(cl0);
+        let mut c = LongitudinalControl::new(cl0, t0);
+        let hold = LongitudinalTarget::new(h, SpeedTarget::Ias(300.0 * M_S_PER_KT), None);
+        let [cl_a, _] = c.step(&laws, &hold, v, 0.0, h, m, &a, DT);
+        assert_eq!(c.region(), Region::SteadyLevel);
+        let fast = LongitudinalTarget::new(h, SpeedTarget::Ias(330.0 * M_S_PER_KT), None);
+        c.command(&fast);
+        let [cl_b, _] = c.step(&laws, &fast, v, 0.0, h, m, &a, DT);
+        assert_eq!(c.region(), Region::LevelAccelerate);
+        assert!((cl_b - cl_a).abs() < 1e-12, "{cl_a} -> {cl_b}");
+
+        // An idle descent at 2,000 ft/min reaching its level: Region 7 with the thrust
+        // feed-forward W (1 + ER) h' / V entered at the idle thrust.
+        let gamma = (-2000.0 * M_S_PER_FT_MIN / v).asin();
+        let t_idle = laws.engine.idle_thrust_n(h);
+        let mut c = LongitudinalControl::new(cl0, t_idle);
+        let down = LongitudinalTarget::new(h - 5000.0 * M_PER_FT, hold.speed, None);
+        c.command(&down);
+        c.step(&laws, &down, v, gamma, h, m, &a, DT);
+        let [cl_a, t_a] = c.step(&laws, &down, v, gamma, h, m, &a, DT);
+        assert_eq!(c.region(), Region::Descend);
+        let level = LongitudinalTarget::new(h - 300.0 * M_PER_FT, hold.speed, None);
+        c.command(&level);
+        let [cl_b, t_b] = c.step(&laws, &level, v, gamma, h, m, &a, DT);
+        assert_eq!(c.region(), Region::SteadyLevel);
+        assert!((cl_b - cl_a).abs() < 1e-12, "{cl_a} -> {cl_b}");
+        assert!((t_b - t_a).abs() < 1e-6, "{t_a} -> {t_b}");
+
+        // The M0.76 / 320 kt crossover in an idle descent (Region 3): the switch from Mach to
+        // IAS, 1 m below the crossover, leaves C_L where it was and then moves it.
+        let x_m = airdata::pressure_altitude_m(crossover_pressure_pa(0.76, 320.0 * M_S_PER_KT));
+        let pair = LongitudinalTarget::new(
+            10_000.0 * M_PER_FT,
+            SpeedTarget::MachCas {
+                mach: 0.76,
+                cas_m_s: 320.0 * M_S_PER_KT,
+            },
+            None,
+        );
+        let (above, below) = (air(x_m + 1.0), air(x_m - 1.0));
+        let v = 0.76 * above.speed_of_sound_m_s;
+        let gamma = (-3400.0 * M_S_PER_FT_MIN / v).asin();
+        let mut c = LongitudinalControl::new(0.34, laws.engine.idle_thrust_n(x_m));
+        c.command(&pair);
+        let mut cl_a = 0.0;
+        for _ in 0..3 {
+            [cl_a, _] = c.step(&laws, &pair, v, gamma, x_m + 1.0, m, &above, DT);
+        }
+        assert_eq!(
+            (c.region(), c.speed_mode()),
+            (Region::Descend, SpeedMode::Mach)
+        );
+        let vb = 0.76 * below.speed_of_sound_m_s;
+        let [cl_b, _] = c.step(&laws, &pair, vb, gamma, x_m - 1.0, m, &below, DT);
+        assert_eq!(
+            (c.region(), c.speed_mode()),
+            (Region::Descend, SpeedMode::Ias)
+        );
+        assert!((cl_b - cl_a).abs() < 1e-4, "{cl_a} -> {cl_b}");
+        // The descent has to flatten by (1 + ER_Mach) / (1 + ER_CAS) - 1 of its rate: the
+        // switch term pulls C_L up over the next steps.
+        let [cl_c, _] = c.step(&laws, &pair, vb, gamma, x_m - 1.0, m, &below, DT);
+        assert!(cl_c > cl_b + 1e-3, "{cl_b} -> {cl_c}");
     }
 }
