@@ -71,8 +71,13 @@ pub fn constant_speed_energy_ratio(mode: SpeedMode, mach: f64, p_pa: f64) -> f64
     match mode {
         SpeedMode::Mach => temperature_term,
         SpeedMode::Ias => {
+            // x^-2.5 (x^3.5 - 1) for gamma = 1.4, as (x^3 sqrt(x) - 1) / (x^2 sqrt(x)): the
+            // control law evaluates this every step, and two `powf` calls cost more than
+            // the rest of it.
+            const { assert!(GAMMA == 1.4) };
             let x = 1.0 + 0.5 * (GAMMA - 1.0) * m2;
-            temperature_term + x.powf(-1.0 / (GAMMA - 1.0)) * (x.powf(GAMMA / (GAMMA - 1.0)) - 1.0)
+            let x_2_5 = x * x * x.sqrt();
+            temperature_term + (x_2_5 * x - 1.0) / x_2_5
         }
     }
 }
