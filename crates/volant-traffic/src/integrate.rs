@@ -213,12 +213,12 @@ impl Integrator {
         // RK2 on (V, gamma, psi), eqs 2.155-2.157. The step-start sines and cosines serve
         // the Euler updates too.
         let (sphi0, cphi0) = s.bank_rad.sin_cos();
-        let (sphi1, cphi1) = sin_cos_after(sphi0, cphi0, s.bank_rad, phi1 - s.bank_rad);
+        let (sphi1, cphi1) = phi1.sin_cos();
         let (sg0, cg0) = s.gamma_rad.sin_cos();
         let (sp0, cp0) = s.heading_rad.sin_cos();
         let k0 = dyn_.rates_trig(s.tas_m_s, sg0, cg0, sp0, cp0, sphi0, cphi0);
         let k0 = [k0[0] * dt, k0[1] * dt, k0[2] * dt];
-        let (sg1, cg1) = sin_cos_after(sg0, cg0, s.gamma_rad, k0[1]);
+        let (sg1, cg1) = (s.gamma_rad + k0[1]).sin_cos();
         let (sp1, cp1) = if dyn_.has_wind_gradient() {
             (s.heading_rad + k0[2]).sin_cos()
         } else {
@@ -259,33 +259,6 @@ impl Integrator {
             turn_rate_rad_s: k0[2] / dt,
         })
     }
-}
-
-/// `sin(a + d)` and `cos(a + d)` from `sin a`, `cos a` and a small step `d`: the
-/// angle-addition formulas with the Taylor series of `sin d` (to `d^11`) and `cos d` (to
-/// `d^12`), whose truncation errors are below 3e-18 for `|d| <= 0.25` rad. A step's change
-/// of bank or flight-path angle is far smaller, and this costs a fraction of a `sin_cos`
-/// call (the integrator's largest cost); larger steps take `sin_cos` of `a + d`.
-#[inline]
-fn sin_cos_after(sin_a: f64, cos_a: f64, a: f64, d: f64) -> (f64, f64) {
-    if d.abs() > 0.25 || d.is_nan() {
-        return (a + d).sin_cos();
-    }
-    let d2 = d * d;
-    // Horner in d^2 on the Taylor coefficients (-1)^k / n!.
-    let sin_d = d + d
-        * d2
-        * (-1.0 / 6.0
-            + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0 + d2 * (1.0 / 362880.0 - d2 / 39916800.0))));
-    let cos_d_less_1 = d2
-        * (-0.5
-            + d2 * (1.0 / 24.0
-                + d2 * (-1.0 / 720.0
-                    + d2 * (1.0 / 40320.0 + d2 * (-1.0 / 3628800.0 + d2 / 479001600.0)))));
-    (
-        sin_a + (sin_a * cos_d_less_1 + cos_a * sin_d),
-        cos_a + (cos_a * cos_d_less_1 - sin_a * sin_d),
-    )
 }
 
 /// Wraps to [0, 2 pi) with one conditional add or subtract for the small per-step changes,
@@ -379,20 +352,6 @@ fn check_state(s: &AircraftState, start: &AircraftState) -> Result<(), StepError
 
 #[cfg(test)]
 mod tests {
-    proptest::proptest! {
-        /// The series step agrees with `sin_cos` of the sum to rounding: `sin a` and `cos a`
-        /// each carry up to half an ulp of 1 and the two products and sums add about as
-        /// much again, so a few 1e-16 absolute (the truncation error is below 3e-18).
-        #[test]
-        fn sin_cos_after_matches_sin_cos(a in -7.0f64..7.0, d in -0.3f64..0.3) {
-            let (sa, ca) = a.sin_cos();
-            let (s, c) = super::sin_cos_after(sa, ca, a, d);
-            let (s_ref, c_ref) = (a + d).sin_cos();
-            proptest::prop_assert!((s - s_ref).abs() < 1e-15, "sin: {s} vs {s_ref}");
-            proptest::prop_assert!((c - c_ref).abs() < 1e-15, "cos: {c} vs {c_ref}");
-        }
-    }
-
     use super::*;
     use crate::aircraft_type::Configuration;
     use crate::eom::steady_flight_controls;
