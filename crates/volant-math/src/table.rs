@@ -109,10 +109,39 @@ pub enum TableError {
 
 /// One axis of a table: a name, strictly increasing breakpoints and an out-of-range policy.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "AxisData", into = "AxisData")]
 pub struct Axis {
     name: String,
     breakpoints: Vec<f64>,
     policy: OutOfRange,
+    /// `1 / (b[i+1] - b[i])` per interval, so that [`Axis::bracket`] multiplies instead of
+    /// dividing (a division's latency sits on every lookup's path).
+    inverse_widths: Vec<f64>,
+}
+
+/// The serialised form of an axis; deserialising goes through [`Axis::new`]'s checks.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct AxisData {
+    name: String,
+    breakpoints: Vec<f64>,
+    policy: OutOfRange,
+}
+
+impl TryFrom<AxisData> for Axis {
+    type Error = TableError;
+    fn try_from(d: AxisData) -> Result<Self, TableError> {
+        Axis::new(d.name, d.breakpoints, d.policy)
+    }
+}
+
+impl From<Axis> for AxisData {
+    fn from(a: Axis) -> Self {
+        AxisData {
+            name: a.name,
+            breakpoints: a.breakpoints,
+            policy: a.policy,
+        }
+    }
 }
 
 /// Where an input falls on an axis: the lower breakpoint index and the fraction of the
@@ -155,10 +184,12 @@ impl Axis {
                 });
             }
         }
+        let inverse_widths = breakpoints.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
         Ok(Self {
             name,
             breakpoints,
             policy,
+            inverse_widths,
         })
     }
 
@@ -203,7 +234,7 @@ impl Axis {
         // Index of the first breakpoint greater than x, limited to an interior interval.
         let upper = bp.partition_point(|&b| b <= x).clamp(1, n - 1);
         let index = upper - 1;
-        let fraction = (x - bp[index]) / (bp[upper] - bp[index]);
+        let fraction = (x - bp[index]) * self.inverse_widths[index];
         let fraction = match self.policy {
             OutOfRange::Clamp => fraction.clamp(0.0, 1.0),
             OutOfRange::Extrapolate | OutOfRange::Error => fraction,
@@ -371,9 +402,6 @@ struct TableData {
 impl TryFrom<TableData> for Table {
     type Error = TableError;
     fn try_from(d: TableData) -> Result<Self, TableError> {
-        for a in &d.axes {
-            Axis::new(a.name.clone(), a.breakpoints.clone(), a.policy)?;
-        }
         Table::new(d.axes, d.values)
     }
 }

@@ -262,6 +262,56 @@ pub struct Coefficients {
     pub moment_cg: Vector3<f64>,
 }
 
+/// Sines and cosines of the angle of attack and sideslip, for turning the declared force
+/// coefficients into body axes.
+struct AngleTrig {
+    sin_alpha: f64,
+    cos_alpha: f64,
+    sin_beta: f64,
+    cos_beta: f64,
+}
+
+impl AngleTrig {
+    /// From the angles.
+    fn of(vars: &AeroVariables) -> Self {
+        let (sin_alpha, cos_alpha) = vars.alpha_rad.sin_cos();
+        let (sin_beta, cos_beta) = vars.beta_rad.sin_cos();
+        Self {
+            sin_alpha,
+            cos_alpha,
+            sin_beta,
+            cos_beta,
+        }
+    }
+
+    /// From the air-relative velocity `[u, v, w]` the angles come from
+    /// (`alpha = atan2(w, u)`, `beta = asin(v / V)`, [`AirData`]): `sin alpha = w / |u, w|`,
+    /// `cos alpha = u / |u, w|`, `sin beta = v / V`, `cos beta = |u, w| / V`, the same values
+    /// to rounding without the trigonometric calls (on the simulation's critical path). Zero
+    /// airspeed gives the zero angles AirData reports.
+    fn of_air(air: &AirData) -> Self {
+        let [u, v, w] = [air.v_air_body.x, air.v_air_body.y, air.v_air_body.z];
+        let uw = (u * u + w * w).sqrt();
+        let speed = air.airspeed_m_s;
+        let (sin_alpha, cos_alpha) = if uw > 0.0 {
+            (w / uw, u / uw)
+        } else {
+            (0.0, 1.0)
+        };
+        let (sin_beta, cos_beta) = if speed > 0.0 {
+            ((v / speed).clamp(-1.0, 1.0), (uw / speed).min(1.0))
+        } else {
+            (0.0, 1.0)
+        };
+        Self {
+            sin_alpha,
+            cos_alpha,
+            sin_beta,
+            cos_beta,
+        }
+    }
+}
+
 /// A table lookup that failed (input outside an `error`-policy axis, or NaN).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{term}: {source}")]
@@ -638,13 +688,13 @@ impl Aero {
     /// stops the run); [`Aero::try_coefficients`] names the term and axis instead.
     /// Allocates nothing.
     pub fn coefficients(&self, vars: &AeroVariables) -> Coefficients {
-        self.evaluate(vars, &mut |_, _| {})
+        self.evaluate(vars, &AngleTrig::of(vars), &mut |_, _| {})
     }
 
     /// As [`Aero::coefficients`], but the first failed lookup is returned as an error.
     pub fn try_coefficients(&self, vars: &AeroVariables) -> Result<Coefficients, AeroEvalError> {
         let mut err: Option<AeroEvalError> = None;
-        let c = self.evaluate(vars, &mut |term, e| {
+        let c = self.evaluate(vars, &AngleTrig::of(vars), &mut |term, e| {
             if err.is_none() {
                 err = Some(AeroEvalError {
                     term: term.to_string(),
@@ -661,6 +711,7 @@ impl Aero {
     fn evaluate(
         &self,
         vars: &AeroVariables,
+        trig: &AngleTrig,
         on_error: &mut dyn FnMut(&str, TableError),
     ) -> Coefficients {
         let s = self.slots(vars);
@@ -701,7 +752,7 @@ impl Aero {
         if !all_bracketed {
             self.report_errors(&s, on_error);
         }
-        self.assemble(sums, vars.alpha_rad, vars.beta_rad)
+        self.assemble(sums, trig)
     }
 
     /// Names every table term with an input outside an `error`-policy axis (or NaN), with
@@ -720,16 +771,15 @@ impl Aero {
     }
 
     /// Body force coefficients and the CG transfer from the six declared sums.
-    fn assemble(&self, d: [f64; 6], alpha: f64, beta: f64) -> Coefficients {
+    fn assemble(&self, d: [f64; 6], trig: &AngleTrig) -> Coefficients {
+        let (sa, ca) = (trig.sin_alpha, trig.cos_alpha);
+        let (sb, cb) = (trig.sin_beta, trig.cos_beta);
         let force_body = match self.force_axes {
+            // Seed 000 eq 15 / 49.
             ForceAxes::Stability => {
-                let (sa, ca) = alpha.sin_cos();
-                // Seed 000 eq 15 / 49.
                 Vector3::new(-d[0] * ca + d[2] * sa, d[1], -d[0] * sa - d[2] * ca)
             }
             ForceAxes::Wind => {
-                let (sa, ca) = alpha.sin_cos();
-                let (sb, cb) = beta.sin_cos();
                 let (fx, fy, fz) = (-d[0], d[1], -d[2]);
                 // R_body_from_wind = R_y(alpha)^T R_z(beta)^T applied to wind-axis [X Y Z].
                 Vector3::new(
@@ -771,7 +821,8 @@ impl Aero {
 
     /// Coefficients and dimensional force and moment for air data and deflections (rad).
     pub fn evaluate_air(&self, air: &AirData, controls_rad: &[f64]) -> (Coefficients, ForceMoment) {
-        let c = self.coefficients(&self.variables(air, controls_rad));
+        let vars = self.variables(air, controls_rad);
+        let c = self.evaluate(&vars, &AngleTrig::of_air(air), &mut |_, _| {});
         let fm = self.forces_moments(&c, air.qbar_pa);
         (c, fm)
     }
@@ -833,6 +884,38 @@ mod tests {
         let f = wi.coefficients(&v).force_body;
         let n = (0.03f64.powi(2) + 0.01 + 0.25).sqrt();
         assert!((f.norm() - n).abs() < 1e-14);
+    }
+
+    proptest::proptest! {
+        /// `evaluate_air` turns the forces with sines and cosines taken from the velocity;
+        /// `coefficients` with those of the angles AirData derives from it: the same to
+        /// rounding, in both rotated axis systems, at any attitude of the air velocity.
+        #[test]
+        fn velocity_and_angle_trigonometry_agree(
+            u in -200.0f64..200.0, v in -100.0f64..100.0, w in -200.0f64..200.0,
+        ) {
+            let mut coeffs: [Vec<TermDefinition>; 6] = Default::default();
+            coeffs[0].push(constant("cd", 0.03, None));
+            coeffs[1].push(constant("cy", -0.1, None));
+            coeffs[2].push(constant("cl", 0.5, None));
+            let air_state = volant_env::AtmosphereState {
+                temperature_k: 210.0,
+                pressure_pa: 600.0,
+                density_kg_m3: 0.015,
+                speed_of_sound_m_s: 240.0,
+            };
+            let air = AirData::new(Vector3::new(u, v, w), Vector3::zeros(), &air_state, 1000.0);
+            for axes in [ForceAxes::Stability, ForceAxes::Wind] {
+                let def = AeroDefinition { force_axes: axes, coefficients: coeffs.clone() };
+                let g = geometry();
+                let aero =
+                    Aero::new(&def, &g, &g.moment_reference, &ControlDefinition::default()).unwrap();
+                let (fast, _) = aero.evaluate_air(&air, &[]);
+                let slow = aero.coefficients(&aero.variables(&air, &[]));
+                proptest::prop_assert!((fast.force_body - slow.force_body).norm() < 1e-15);
+                proptest::prop_assert!((fast.moment_cg - slow.moment_cg).norm() < 1e-15);
+            }
+        }
     }
 
     /// An `error`-policy axis out of range makes only the coefficients that use it NaN, and
