@@ -62,10 +62,12 @@ use crate::aero::{AirData, ForceMoment};
 pub const MAX_CONTROLS: usize = 8;
 /// Most control mixes an aircraft may declare.
 pub const MAX_MIXES: usize = 8;
-/// Most distinct table axes (variable + breakpoints + policy) over all terms.
-pub const MAX_DISTINCT_AXES: usize = 64;
-/// The most table terms a build-up may have (their values live on the stack).
-pub const MAX_TABLE_TERMS: usize = 64;
+/// Most distinct table axes (variable + breakpoints + policy) over all terms (their
+/// brackets live on the stack, and clearing that array is part of every evaluation).
+pub const MAX_DISTINCT_AXES: usize = 32;
+/// Most tables evaluated together as one [`TableSet`]; more tables over the same axes make
+/// several sets (the set's outputs live on the stack).
+const MAX_SET_WIDTH: usize = 16;
 
 /// Names of the built-in variables, in slot order. `alpha`, `beta` are angles (rad inside);
 /// the others are dimensionless.
@@ -333,33 +335,28 @@ struct RtTerm {
 #[derive(Debug, Clone)]
 enum RtKind {
     Constant(f64),
-    /// A table: per axis the index of its distinct axis, and where its value lands in the
-    /// table groups' output.
+    /// A table: per axis the index of its distinct axis.
     Table {
         axes: [usize; MAX_AXES],
         n_axes: usize,
-        output: usize,
     },
 }
 
-/// One term as the evaluation loop reads it: the coefficient it adds to, where its value
-/// comes from (a table's index in the groups' output, or a constant) and the slot of its
-/// multiplying variable ([`ONE_SLOT`] for none). Built from the [`RtTerm`]s, which keep
-/// the names and axes for error reports.
+/// Where a term's value goes: the coefficient it adds to and the slot of its multiplying
+/// variable ([`ONE_SLOT`] for none), so that every term is `value * slot` with no branch.
 #[derive(Debug, Clone, Copy)]
-struct FlatTerm<V> {
+struct Sink {
     coefficient: usize,
-    value: V,
     multiply: usize,
 }
 
-/// The table terms over one combination of distinct axes, evaluated together; their
-/// values are outputs `offset..offset + width` of the groups' output.
+/// The table terms over one combination of distinct axes, evaluated together; output `j`
+/// of the set goes to `sinks[j]`.
 #[derive(Debug, Clone)]
 struct TableGroup {
     set: TableSet,
     axes: [usize; MAX_AXES],
-    offset: usize,
+    sinks: Vec<Sink>,
 }
 
 /// A built aerodynamic model: resolved variables, shared axes, reference geometry and the
@@ -369,10 +366,8 @@ pub struct Aero {
     force_axes: ForceAxes,
     /// Terms per coefficient.
     terms: [Vec<RtTerm>; 6],
-    /// The table terms, compact, by coefficient.
-    table_terms: Vec<FlatTerm<usize>>,
-    /// The constant terms, compact, by coefficient.
-    constant_terms: Vec<FlatTerm<f64>>,
+    /// The constant terms, compact: value and where it goes.
+    constant_terms: Vec<(f64, Sink)>,
     /// Distinct axes and the slot of their variable.
     axes: Vec<(Axis, usize)>,
     /// Table terms grouped by their axes.
@@ -387,36 +382,34 @@ pub struct Aero {
     control_names: Vec<String>,
 }
 
-/// Groups table terms by their distinct axes (same axes, same order) into [`TableSet`]s;
-/// returns the groups and, per table in input order, its index in the groups' output.
+/// Groups table terms by their distinct axes (same axes, same order) into [`TableSet`]s of
+/// at most [`MAX_SET_WIDTH`] tables, in order of appearance.
 fn group_tables(
-    tables: &[(Table, [usize; MAX_AXES])],
-) -> Result<(Vec<TableGroup>, Vec<usize>), TableError> {
+    tables: &[(Table, [usize; MAX_AXES], Sink)],
+) -> Result<Vec<TableGroup>, TableError> {
     let mut members: Vec<([usize; MAX_AXES], usize, Vec<usize>)> = Vec::new();
-    for (i, (t, idx)) in tables.iter().enumerate() {
+    for (i, (t, idx, _)) in tables.iter().enumerate() {
         let n = t.axes().len();
         match members
             .iter_mut()
-            .find(|(a, m, _)| *m == n && a[..n] == idx[..n])
+            .find(|(a, m, list)| *m == n && a[..n] == idx[..n] && list.len() < MAX_SET_WIDTH)
         {
             Some((_, _, list)) => list.push(i),
             None => members.push((*idx, n, vec![i])),
         }
     }
-    let mut output_of = vec![0; tables.len()];
-    let mut groups = Vec::with_capacity(members.len());
-    let mut offset = 0;
-    for (axes, _, list) in members {
-        let set_tables: Vec<&Table> = list.iter().map(|&i| &tables[i].0).collect();
-        // Equal distinct-axis indices mean equal axes, so this does not fail in practice.
-        let set = TableSet::new(&set_tables)?;
-        for (column, &i) in list.iter().enumerate() {
-            output_of[i] = offset + column;
-        }
-        groups.push(TableGroup { set, axes, offset });
-        offset += list.len();
-    }
-    Ok((groups, output_of))
+    members
+        .into_iter()
+        .map(|(axes, _, list)| {
+            let set_tables: Vec<&Table> = list.iter().map(|&i| &tables[i].0).collect();
+            // Equal distinct-axis indices mean equal axes, so this does not fail in practice.
+            Ok(TableGroup {
+                set: TableSet::new(&set_tables)?,
+                axes,
+                sinks: list.iter().map(|&i| tables[i].2).collect(),
+            })
+        })
+        .collect()
 }
 
 /// The slot of variable `name` (canonical, no unit suffix) given the controls, or `None`.
@@ -478,8 +471,8 @@ impl Aero {
         let names = aero.force_axes.coefficient_names();
         let mut axes: Vec<(Axis, usize)> = Vec::new();
         let mut terms: [Vec<RtTerm>; 6] = Default::default();
-        // Table terms in order of appearance, with their distinct-axis indices.
-        let mut tables: Vec<(Table, [usize; MAX_AXES])> = Vec::new();
+        // Table terms in order of appearance, with their distinct-axis indices and sinks.
+        let mut tables: Vec<(Table, [usize; MAX_AXES], Sink)> = Vec::new();
         for (k, list) in aero.coefficients.iter().enumerate() {
             for (i, t) in list.iter().enumerate() {
                 let path = format!("aero.{}.terms[{i}]", names[k]);
@@ -524,12 +517,14 @@ impl Aero {
                                 }
                             };
                         }
-                        tables.push((table.clone(), idx));
+                        let sink = Sink {
+                            coefficient: k,
+                            multiply: multiply.unwrap_or(ONE_SLOT),
+                        };
+                        tables.push((table.clone(), idx, sink));
                         RtKind::Table {
                             axes: idx,
                             n_axes: table.axes().len(),
-                            // Provisional: the term's table number, until grouped below.
-                            output: tables.len() - 1,
                         }
                     }
                 };
@@ -539,15 +534,6 @@ impl Aero {
                     multiply,
                 });
             }
-        }
-        if tables.len() > MAX_TABLE_TERMS {
-            problems.push(Problem::new(
-                "aero",
-                format!(
-                    "{} table terms, at most {MAX_TABLE_TERMS} supported",
-                    tables.len()
-                ),
-            ));
         }
         if axes.len() > MAX_DISTINCT_AXES {
             problems.push(Problem::new(
@@ -574,38 +560,26 @@ impl Aero {
         if !problems.is_empty() {
             return Err(problems);
         }
-        let (groups, output_of) =
+        let groups =
             group_tables(&tables).map_err(|e| vec![Problem::new("aero", e.to_string())])?;
-        for t in terms.iter_mut().flatten() {
-            if let RtKind::Table { output, .. } = &mut t.kind {
-                *output = output_of[*output];
-            }
-        }
-        let mut table_terms = Vec::new();
-        let mut constant_terms = Vec::new();
-        for (coefficient, t) in terms
+        let constant_terms = terms
             .iter()
             .enumerate()
             .flat_map(|(k, list)| list.iter().map(move |t| (k, t)))
-        {
-            let multiply = t.multiply.unwrap_or(ONE_SLOT);
-            match t.kind {
-                RtKind::Constant(value) => constant_terms.push(FlatTerm {
-                    coefficient,
+            .filter_map(|(coefficient, t)| match t.kind {
+                RtKind::Constant(value) => Some((
                     value,
-                    multiply,
-                }),
-                RtKind::Table { output, .. } => table_terms.push(FlatTerm {
-                    coefficient,
-                    value: output,
-                    multiply,
-                }),
-            }
-        }
+                    Sink {
+                        coefficient,
+                        multiply: t.multiply.unwrap_or(ONE_SLOT),
+                    },
+                )),
+                RtKind::Table { .. } => None,
+            })
+            .collect();
         Ok(Self {
             force_axes: aero.force_axes,
             terms,
-            table_terms,
             constant_terms,
             axes,
             groups,
@@ -729,25 +703,25 @@ impl Aero {
                 }
             });
         }
-        let mut table_values = [0.0; MAX_TABLE_TERMS];
+        let mut sums = [0.0; 6];
         let mut local = [Bracket::default(); MAX_AXES];
+        let mut out = [0.0; MAX_SET_WIDTH];
         for g in &self.groups {
             let n = g.set.axes().len();
             for (l, &a) in local.iter_mut().zip(&g.axes[..n]) {
                 *l = brackets[a];
             }
-            let out = &mut table_values[g.offset..g.offset + g.set.width()];
+            let out = &mut out[..g.sinks.len()];
             // Brackets come from axes equal to the set's: cannot fail (NaN if it did).
             if g.set.eval_brackets_into(&local[..n], out).is_err() {
                 out.fill(f64::NAN);
             }
+            for (y, t) in out.iter().zip(&g.sinks) {
+                sums[t.coefficient] += y * s[t.multiply];
+            }
         }
-        let mut sums = [0.0; 6];
-        for t in &self.table_terms {
-            sums[t.coefficient] += table_values[t.value] * s[t.multiply];
-        }
-        for t in &self.constant_terms {
-            sums[t.coefficient] += t.value * s[t.multiply];
+        for (value, t) in &self.constant_terms {
+            sums[t.coefficient] += value * s[t.multiply];
         }
         if !all_bracketed {
             self.report_errors(&s, on_error);
