@@ -184,7 +184,10 @@ impl Axis {
                 });
             }
         }
-        let inverse_widths = breakpoints.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        let inverse_widths = breakpoints
+            .windows(2)
+            .map(|w| 1.0 / (w[1] - w[0]))
+            .collect();
         Ok(Self {
             name,
             breakpoints,

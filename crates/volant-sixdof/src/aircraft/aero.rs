@@ -892,6 +892,58 @@ mod tests {
         }
     }
 
+    fn curve(bp: Vec<f64>, values: Vec<f64>) -> TermDefinition {
+        TermDefinition {
+            name: "curve".into(),
+            value: TermValue::Table(Table::curve("alpha", bp, values, OutOfRange::Clamp).unwrap()),
+            multiply: None,
+        }
+    }
+
+    /// More tables over one axis than a set holds are split over several sets, and the sum
+    /// is still every table's value; more distinct axes than supported are an error naming
+    /// the count.
+    #[test]
+    fn many_tables_split_into_sets_and_too_many_axes_are_an_error() {
+        let g = geometry();
+        let build = |coefficients: [Vec<TermDefinition>; 6]| {
+            let def = AeroDefinition {
+                force_axes: ForceAxes::Body,
+                coefficients,
+            };
+            Aero::new(&def, &g, &g.moment_reference, &ControlDefinition::default())
+        };
+        let n = 2 * MAX_SET_WIDTH + 3;
+        let mut coeffs: [Vec<TermDefinition>; 6] = Default::default();
+        for i in 0..n {
+            coeffs[4].push(curve(vec![0.0, 1.0], vec![i as f64, 2.0 * i as f64]));
+        }
+        let aero = build(coeffs).unwrap();
+        assert_eq!(aero.groups.len(), 3);
+        let v = AeroVariables {
+            alpha_rad: 0.25,
+            ..Default::default()
+        };
+        // sum over i of 1.25 i = 1.25 n (n - 1) / 2
+        let expected = 1.25 * (n * (n - 1)) as f64 / 2.0;
+        assert!((aero.coefficients(&v).declared[4] - expected).abs() < 1e-12);
+
+        let mut coeffs: [Vec<TermDefinition>; 6] = Default::default();
+        for i in 0..=MAX_DISTINCT_AXES {
+            coeffs[0].push(curve(vec![0.0, 1.0 + i as f64], vec![0.0, 1.0]));
+        }
+        let problems = build(coeffs).unwrap_err();
+        let text = problems
+            .iter()
+            .map(|p| p.to_string())
+            .collect::<Vec<_>>()
+            .join("; ");
+        assert!(
+            text.contains("33 distinct table axes, at most 32"),
+            "{text}"
+        );
+    }
+
     /// An `error`-policy axis out of range makes only the coefficients that use it NaN, and
     /// `try_coefficients` names the term and the value.
     #[test]
