@@ -69,24 +69,54 @@ def quad_fit(hs, ts):
     return x
 
 
-def thrust_coefficients(d):
-    """C_Tc1..3 of eq 2.143 fitted to the maximum climb thrust over [0, ceiling]."""
+def turboprop_thrust(d, h_m, flat_m):
+    """Maximum climb thrust of a turboprop along its climb CAS, N: T = eta_p P / V_TAS with
+    the climb power P flat-rated up to `flat_m` and lapsing as (sigma / sigma_flat)^0.7
+    above it (README.md)."""
+    p = d["engines"] * d["climb_power_w"] * min(1.0, sigma(h_m) / sigma(flat_m)) ** 0.7
+    return d["propeller_efficiency"] * p / (d["climb_cas_m_s"] / math.sqrt(sigma(h_m)))
+
+
+SERVICE_CEILING_CLIMB_M_S = 300.0 * FT / 60.0
+
+
+def turboprop_flat_rating_m(d, cd0, k):
+    """The flat-rating altitude at which the reference-mass aircraft, at its climb CAS, still
+    climbs 300 ft/min at its certified ceiling (the service-ceiling definition), by
+    bisection; the ceiling itself if even a flat rating to it does not reach that."""
+    h = d["ceiling_m"]
+    w = d["ref_kg"] * G0
+    v = d["climb_cas_m_s"] / math.sqrt(sigma(h))
+    q = 0.5 * RHO0 * d["climb_cas_m_s"] ** 2
+    cl = w / (q * d["wing_area_m2"])
+    needed = q * d["wing_area_m2"] * (cd0 + k * cl * cl) + w * SERVICE_CEILING_CLIMB_M_S / v
+    lo, hi = 0.0, h
+    if turboprop_thrust(d, h, hi) < needed:
+        return hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if turboprop_thrust(d, h, mid) < needed:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def thrust_coefficients(d, cd0, k):
+    """C_Tc1..3 of eq 2.143 fitted to the maximum climb thrust over [0, ceiling], the fit's
+    worst relative error and (turboprops) the flat-rating altitude used."""
     ceiling = d["ceiling_m"]
     hs = [ceiling * i / 40.0 for i in range(41)]
+    flat_m = None
     if d["engine"] == "turboprop":
-        # T = eta_p P / V_TAS along the climb schedule, power lapsing as sigma^0.7.
-        p = d["engines"] * d["climb_power_w"]
-        ts = [
-            d["propeller_efficiency"] * p * sigma(h) ** 0.7
-            / (d["climb_cas_m_s"] / math.sqrt(sigma(h)))
-            for h in hs
-        ]
+        flat_m = turboprop_flat_rating_m(d, cd0, k)
+        ts = [turboprop_thrust(d, h, flat_m) for h in hs]
     else:
         t_sls = d["engines"] * d["static_thrust_n"]
         ts = [0.80 * t_sls * sigma(h) ** 1.1 for h in hs]
     a0, a1, a2 = quad_fit(hs, ts)
     worst = max(abs(a0 + a1 * h + a2 * h * h - t) / t for h, t in zip(hs, ts))
-    return a0, -a0 / a1, a2 / a0, worst
+    return a0, -a0 / a1, a2 / a0, worst, flat_m
 
 
 def fuel_coefficients(d):
@@ -219,7 +249,7 @@ def build(name, d):
         k = 1.0 / (math.pi * ar * e)
         swet_note = (f"S_wet = {swet:.0f} m^2 (S_wet/S = {swet / d['wing_area_m2']:.2f}), "
                      f"C_fe = {d['cfe']}, wave allowance {d['wave_cd0']}")
-    ctc1, ctc2, ctc3, fit_err = thrust_coefficients(d)
+    ctc1, ctc2, ctc3, fit_err, flat_m = thrust_coefficients(d, cd0, k)
     cf1, cf2, cf3, cf4 = fuel_coefficients(d)
     cl = dict(d["cl_max"])
     cl["landing"] = cl_max_landing(d)
@@ -230,6 +260,13 @@ def build(name, d):
         f"# AR = {ar:.2f}, Oswald e = {e:.3f}; {swet_note}.",
         f"# (L/D)max clean = {0.5 / math.sqrt(cd0 * k):.1f}; eq 2.143 fit error "
         f"{100 * fit_err:.1f} % of the thrust model.",
+    ]
+    if flat_m is not None:
+        lines.append(
+            f"# Climb power flat-rated to {flat_m / FT:,.0f} ft (300 ft/min at the ceiling at the "
+            "reference mass)."
+        )
+    lines += [
         f'name = "{name}"',
         f'description = "{d["description"]}"',
         "",

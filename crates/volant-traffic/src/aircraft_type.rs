@@ -1012,6 +1012,18 @@ mod tests {
                 t0 > 0.1 * w / N_PER_LBF && t0 < 0.45 * w / N_PER_LBF,
                 "{name}: {t0}"
             );
+            // At the reference mass every type can hold nine tenths of its certified
+            // ceiling: the maximum climb thrust there exceeds the least drag, W / (L/D)max.
+            // (The DC-9's reference mass is the seed's heavy 140,000 lb, at which it cannot
+            // hold FL370 itself; the ATR 72's former sigma^0.7 power lapse failed even this.)
+            let polar = ty.aero.polars[FlapConfig::Clean.index()];
+            let min_drag =
+                AircraftType::weight_n(ty.mass.reference_kg) * 2.0 * (polar.cd0 * polar.k).sqrt();
+            let thrust = ty.engine.max_thrust_n(0.9 * ty.envelope.max_altitude_m);
+            assert!(
+                thrust > min_drag,
+                "{name}: {thrust} N at 0.9 x ceiling, least drag {min_drag} N"
+            );
         }
     }
 }
