@@ -329,17 +329,24 @@ fn run_traffic(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Summary, ScenarioError> {
     use crate::models::traffic::{write_plots, write_tracks};
-    if opts.format == Format::Parquet {
-        return Err(ScenarioError::Invalid {
-            file: scenario.source.clone(),
-            field: "--format".into(),
-            value: "parquet".into(),
-            expected: "traffic scenarios write tracks.csv only (use --format csv)".into(),
-        });
-    }
     let run = t.fly(progress);
-    let mut files = vec!["tracks.csv".to_string()];
-    write_tracks(&run, &opts.out_dir.join("tracks.csv"))?;
+    let tracks = match opts.format {
+        Format::Csv => {
+            write_tracks(&run, &opts.out_dir.join("tracks.csv"))?;
+            "tracks.csv"
+        }
+        #[cfg(feature = "parquet")]
+        Format::Parquet => {
+            crate::models::traffic::write_tracks_parquet(
+                &run,
+                &opts.out_dir.join("tracks.parquet"),
+            )?;
+            "tracks.parquet"
+        }
+        #[cfg(not(feature = "parquet"))]
+        Format::Parquet => return Err(ScenarioError::NoParquet),
+    };
+    let mut files = vec![tracks.to_string()];
     if opts.plots {
         let dir = opts.out_dir.join("plots");
         std::fs::create_dir_all(&dir).map_err(|source| ScenarioError::OutputDir {

@@ -888,6 +888,60 @@ pub fn write_tracks(run: &TrafficRun, path: &Path) -> Result<(), volant_sim::Out
     })
 }
 
+/// Writes `tracks.parquet` (Snappy): the columns of `tracks.csv` with the same names and
+/// order, `id` as a string column, `region` as a 32-bit integer and the rest as `f64`; for
+/// the large runs where a columnar file is what the analysis tools read.
+#[cfg(feature = "parquet")]
+pub fn write_tracks_parquet(run: &TrafficRun, path: &Path) -> Result<(), volant_sim::OutputError> {
+    use arrow_array::{ArrayRef, Float64Array, Int32Array, RecordBatch, StringArray};
+    use arrow_schema::{DataType, Field, Schema};
+    use parquet::arrow::ArrowWriter;
+    use parquet::basic::Compression;
+    use parquet::file::properties::WriterProperties;
+    use std::sync::Arc;
+
+    let value = |k: usize| -> ArrayRef {
+        Arc::new(Float64Array::from_iter_values(
+            run.rows.iter().map(|r| r.values[k]),
+        ))
+    };
+    let mut columns: Vec<ArrayRef> = vec![
+        value(0),
+        Arc::new(StringArray::from_iter_values(
+            run.rows.iter().map(|r| run.ids[r.aircraft].as_str()),
+        )),
+    ];
+    columns.extend((1..18).map(value));
+    columns.push(Arc::new(Int32Array::from_iter_values(
+        run.rows.iter().map(|r| i32::from(r.region)),
+    )));
+    columns.extend((18..21).map(value));
+    let fields: Vec<Field> = COLUMNS
+        .iter()
+        .map(|&name| {
+            let ty = match name {
+                "id" => DataType::Utf8,
+                "region" => DataType::Int32,
+                _ => DataType::Float64,
+            };
+            Field::new(name, ty, false)
+        })
+        .collect();
+    let schema = Arc::new(Schema::new(fields));
+    let batch = RecordBatch::try_new(schema.clone(), columns)
+        .map_err(|e| volant_sim::OutputError::Format(e.to_string()))?;
+    volant_sim::output::atomic_write(path, |w| {
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .build();
+        let mut writer =
+            ArrowWriter::try_new(w, schema, Some(props)).map_err(std::io::Error::other)?;
+        writer.write(&batch).map_err(std::io::Error::other)?;
+        writer.close().map_err(std::io::Error::other)?;
+        Ok(())
+    })
+}
+
 /// Writes the per-aircraft plots (altitude and IAS against time, the ground track) into
 /// `dir` and returns their paths.
 pub fn write_plots(
