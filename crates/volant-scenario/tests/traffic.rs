@@ -231,8 +231,11 @@ fn cas_mach_climb_ends_at_mach() {
 
 /// V&V-4..7 (12.3, Figures 12.5-12.8): level speed changes. Each ends at its speed (IAS
 /// within 1.5 kt, Mach within 0.003) and holds it for the last 100 s; the altitude drifts
-/// less than 20 ft (the seed reports about 10 ft; measured 11.8, 6.6, 14.6, 3.4 ft with the
-/// C_L feed-forward of Regions 2 and 5, 30, 47, 34, 19 ft without it).
+/// less than 20 ft (the seed reports about 10 ft; measured 10.7, 5.3, 12.1, 3.4 ft with the
+/// C_L feed-forward of Regions 2 and 5, 30, 47, 34, 19 ft without it); the speed overshoots
+/// the command by less than 0.3 kt or 0.001 Mach (measured 0.03 kt, 0.18 kt, 0.0002,
+/// 0.0003 with the spool lead of the level regions; 1.54 kt, 2.79 kt, 0.0043, 0.0009
+/// without it).
 #[test]
 fn vv4_to_vv7_level_speed_changes() {
     let dir = tmp();
@@ -247,13 +250,23 @@ fn vv4_to_vv7_level_speed_changes() {
         let drift = max_over(rows, 0.0, 400.0, |r| (r["altitude_ft"] - h).abs());
         eprintln!("{id}: altitude drift {drift:.1} ft");
         assert!(drift < 20.0, "{id}: {drift}");
+        // Each case moves away from its start by the sign of its command.
+        let dir = |start: f64, to: f64| (to - start).signum();
         if let Some(v) = ias {
             let err = max_over(rows, 300.0, 400.0, |r| (r["ias_kt"] - v).abs());
             assert!(err < 1.5, "{id}: {err}");
+            let d = dir(rows[0]["ias_kt"], v);
+            let over = max_over(rows, 0.0, 400.0, |r| (r["ias_kt"] - v) * d);
+            eprintln!("{id}: overshoot {over:.2} kt");
+            assert!(over < 0.3, "{id}: overshoot {over} kt");
         }
         if let Some(m) = mach {
             let err = max_over(rows, 300.0, 400.0, |r| (r["mach"] - m).abs());
             assert!(err < 0.003, "{id}: {err}");
+            let d = dir(rows[0]["mach"], m);
+            let over = max_over(rows, 0.0, 400.0, |r| (r["mach"] - m) * d);
+            eprintln!("{id}: overshoot {over:.4}");
+            assert!(over < 0.001, "{id}: overshoot {over}");
         }
         let regions: Vec<f64> = rows.iter().map(|r| r["region"]).collect();
         let expected = if ias.is_some_and(|v| v > 300.0) || mach.is_some_and(|m| m > 0.7) {

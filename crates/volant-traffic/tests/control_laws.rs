@@ -204,9 +204,11 @@ fn every_type_captures_altitude() {
 /// entry into the +-1.5 kt band; it must come within 90 s (24 s of ramp plus the spool lag
 /// of section 5.3), and the speed then stays in the band for the 5 minutes that follow. The
 /// altitude stays within 20 ft (section 12.3 reports about 10 ft of drift) and the speed
-/// overshoots the command by less than 3 kt (the thrust cannot spool down faster than eq
-/// 5.30 allows). Measured: +24 kt overshoots by 2.4 kt, captured at 40.5 s; -24 kt by 1.8 kt at
-/// 44.5 s; altitude drift 9.1 and 12.8 ft with the C_L feed-forward of Regions 2 and 5
+/// overshoots the command by less than 0.3 kt: the spool lead of the level regions
+/// (`longitudinal` module docs) starts taking the thrust off while the remaining error can
+/// still absorb what the eq 5.30 spool rate adds. Measured: +24 kt overshoots by 0.18 kt,
+/// captured at 27 s; -24 kt by 0.10 kt at 31.5 s (2.4 and 1.8 kt, 40.5 and 44.5 s without
+/// the lead); altitude drift 7.7 and 11.2 ft with the C_L feed-forward of Regions 2 and 5
 /// (20-23 ft without it).
 #[test]
 fn ias_change_is_captured_and_then_held_within_1_5_kt() {
@@ -232,7 +234,7 @@ fn ias_change_is_captured_and_then_held_within_1_5_kt() {
         );
         assert!(captured_at < 90.0, "{target}: captured at {captured_at} s");
         assert!(drift < 20.0, "{target}: altitude drift {drift} ft");
-        assert!(over < 3.0, "{target}: overshoot {over} kt");
+        assert!(over < 0.3, "{target}: overshoot {over} kt");
         let accel_region = if target > 276.0 {
             Region::LevelAccelerate
         } else {
@@ -245,10 +247,12 @@ fn ias_change_is_captured_and_then_held_within_1_5_kt() {
 /// Chapter 12.3 (V&V-4/5, digest seed003-ch7-12 section 6.3): at 10,000 ft the MD-80 class
 /// aircraft (130,000 lb) decelerates 350 -> 250 kt and accelerates 250 -> 350 kt, holding
 /// altitude ("on the order of 10 ft" of drift). Checked: the speed ends within 1.5 kt, the
-/// altitude stays within 20 ft (measured 11.8 ft decelerating, 6.6 ft accelerating, with the
+/// altitude stays within 20 ft (measured 10.7 ft decelerating, 5.4 ft accelerating, with the
 /// lift-balance C_L feed-forward of Regions 2 and 5; 30 and 47 ft without it, when the
-/// h'-only PI loop of section 4.4.1 had to follow the C_L ramp a speed change needs), and
-/// the deceleration is done at idle (Region 5), the acceleration at full thrust (Region 2).
+/// h'-only PI loop of section 4.4.1 had to follow the C_L ramp a speed change needs), the
+/// speed overshoots the command by less than 0.3 kt (measured 0.03 and 0.19 kt with the
+/// spool lead of the level regions, 1.5 and 2.8 kt without it), and the deceleration is
+/// done at idle (Region 5), the acceleration at full thrust (Region 2).
 #[test]
 fn chapter_12_3_speed_changes_at_10000_ft() {
     for (from, to) in [(330.0, 250.0), (250.0, 330.0)] {
@@ -264,10 +268,18 @@ fn chapter_12_3_speed_changes_at_10000_ft() {
             .iter()
             .map(|s| (s.h_ft - 10_000.0).abs())
             .fold(0.0, f64::max);
+        let over = run
+            .iter()
+            .map(|s| (s.kias - to) * (to - from).signum())
+            .fold(0.0, f64::max);
         let last = run.last().unwrap();
-        eprintln!("{from}->{to}: end {:.2} kt, drift {drift:.1} ft", last.kias);
+        eprintln!(
+            "{from}->{to}: end {:.2} kt, drift {drift:.1} ft, overshoot {over:.2} kt",
+            last.kias
+        );
         assert!((last.kias - to).abs() < 1.5, "{from}->{to}: {}", last.kias);
         assert!(drift < 20.0, "{from}->{to}: {drift} ft");
+        assert!(over < 0.3, "{from}->{to}: overshoot {over} kt");
         let r = if to > from {
             Region::LevelAccelerate
         } else {

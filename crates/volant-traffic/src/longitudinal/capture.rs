@@ -140,8 +140,9 @@ impl SpeedRamp {
     /// command restarts the desired speed at the actual one, so the snap can step it by up
     /// to 5 kt, a C_L step of about 0.15 through the chapter 6 speed gains (measured in the
     /// chapter 12.4 climb). Running the ramp on inside the band instead removes the step but
-    /// doubled the overshoot of a level IAS change under the 20 s spool lag (2.5 -> 5.1 kt),
-    /// so the seed's rule is kept.
+    /// doubled the overshoot of a level IAS change under the 20 s spool lag (2.5 -> 5.1 kt,
+    /// measured before the spool lead of the level regions, `longitudinal` module docs), so
+    /// the seed's rule is kept.
     #[inline]
     pub fn step(&self, desired: f64, commanded: f64, actual: f64, dt_s: f64) -> f64 {
         let err = commanded - actual;

@@ -75,6 +75,26 @@
 //!   at the 70 ft K_h reset (Fig 5.3) and made 0.48 kt in the V&V-1 level-off, the actual
 //!   rate 0.25 kt. Not in the seed; measured through the level-offs: 0.13 kt (V&V-2),
 //!   0.14 kt (V&V-3).
+//! - **Spool lead in level speed changes (Regions 2 and 5, then 7; section 12.3).** Regions
+//!   2 and 5 fly full thrust or idle (sections 5.2.1.4.2 and 5.2.1.4.4) until the speed
+//!   error is inside SP_error (10 kt), and the thrust then moves only at eq 5.30's rate (the
+//!   full range in k_lag = 20 s, section 5.3). In V&V-5 (DC-9, 10,000 ft, 250 -> 330 kt)
+//!   the 12,300 lbf excess of full thrust over the 10,700 lbf drag at 330 kt took 10.7 s to
+//!   spool off and added about 9 kt, so the Region 7 speed law, entered 10 kt short, could
+//!   not stop the speed before +2.79 kt (V&V-4 at idle 1.54 kt; the DC-9 +-24 kt change at
+//!   15,000 ft 2.4 / 1.8 kt; an A320 250 -> 290 kt at 12,000 ft 8.4 kt). Here, from the
+//!   entry into Region 2 (5) until the speed error first changes sign (or another region or
+//!   a new command), the commanded thrust is at most (at least) `T_req +- sqrt(2 m r_p
+//!   |V_c - V|)`: T_req the drag at the commanded true airspeed with the present lift, r_p
+//!   [`SPOOL_LEAD_RATE_FRACTION`] of the eq 5.30 rate. An excess dT spooling off at r_p
+//!   adds `dT^2 / (2 m r_p)` of speed, so the bound is the excess the remaining error can
+//!   absorb, and the thrust reaches T_req as the speed reaches V_c. In Region 7 a binding
+//!   bound back-calculates the thrust integrator (the anti-windup below), so the law takes
+//!   over bumplessly when it releases; the bound only moves the thrust target, which the
+//!   applied thrust follows at the spool rate, so no transfer steps the thrust. Not in the
+//!   seed; measured overshoots: 0.03 kt (V&V-4), 0.18 kt (V&V-5), 0.18 / 0.10 kt (+-24 kt),
+//!   and the speed is inside 1.5 kt sooner (V&V-5 at 62 s instead of 75 s). Sections 12.1,
+//!   12.2 and 12.4 never fly Region 2 or 5 and are unchanged.
 //! - **Energy share (eq 5.20)** uses the thrust actually applied (spooling) and the drag at
 //!   the previous step's C_L.
 
@@ -108,6 +128,14 @@ pub const REGION_25_55_RATE_M_S: f64 = 500.0 * M_S_PER_FT_MIN;
 /// 5 s, 1.01 kt at 8 s, 1.25 kt at 12 s; at 2 s the switch makes the largest C_L change of
 /// the run (0.057 in one second).
 pub const SWITCH_RATE_TAU_S: f64 = 4.0;
+
+/// The share of the eq 5.30 spool rate the spool lead plans with (module docs, "Spool
+/// lead"): following the lead curve then asks for this share of the rate, and the rest is
+/// headroom for what the curve leaves out (the drag still rising toward T_req as the speed
+/// comes up, the 0.5 s step). Measured overshoots (V&V-5 / V&V-4 / DC-9 +24 kt / -24 kt):
+/// 1.0: 0.89 / 0.42 / 0.56 / 0.30 kt; 0.9: 0.21 / 0.24 / 0.22 / 0.20 kt; 0.75: 0.18 / 0.03 /
+/// 0.18 / 0.10 kt; 0.5: 0.06 / 0.13 / 0.16 / 0.17 kt with the capture 1-3 s later.
+pub const SPOOL_LEAD_RATE_FRACTION: f64 = 0.75;
 
 /// The commanded speed (chapter 5's V_IAS,c or M_c, or the Mach/CAS pair of section 12.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -277,6 +305,10 @@ pub struct LongitudinalControl {
     switch_rate_m_s: f64,
     vertical_speed_active: bool,
     reenter: bool,
+    /// The direction of a level speed change under way (+1 accelerating from Region 2, -1
+    /// decelerating from Region 5, 0 none): while it is set, the spool-down lead bounds the
+    /// thrust (module docs, "Spool lead").
+    approach: f64,
 }
 
 impl LongitudinalControl {
@@ -298,6 +330,7 @@ impl LongitudinalControl {
             switch_rate_m_s: 0.0,
             vertical_speed_active: false,
             reenter: true,
+            approach: 0.0,
         }
     }
 
@@ -401,6 +434,14 @@ impl LongitudinalControl {
             if region.captures_altitude() {
                 self.k_h_per_s = capture::entry_k_h(e3, hdot);
             }
+            // A level speed change starts in Region 2 or 5 and is carried on into Region 7;
+            // any other region, or a new command, ends it.
+            self.approach = match region {
+                Region::LevelAccelerate => 1.0,
+                Region::LevelDecelerate => -1.0,
+                Region::SteadyLevel if !self.reenter => self.approach,
+                _ => 0.0,
+            };
             self.latched_rate_m_s = match region {
                 Region::DescendAccelerate => hdot.min(-REGION_25_55_RATE_M_S),
                 Region::ClimbDecelerate => hdot.max(REGION_25_55_RATE_M_S),
@@ -483,6 +524,29 @@ impl LongitudinalControl {
             Throttle::Full => t_max,
             Throttle::Idle => t_idle,
             Throttle::Modulated => u[1].clamp(t_idle, t_max),
+        };
+        // Spool lead (module docs): during a level speed change the excess of thrust over the
+        // drag at the commanded speed may be no more than the spool rate can remove before
+        // the remaining speed error is used up.
+        if self.approach * e_s <= 0.0 {
+            self.approach = 0.0;
+        }
+        let t_cmd = if self.approach != 0.0 {
+            let v_c = match mode {
+                SpeedMode::Ias => airdata::tas_from_cas(speed_c, air),
+                SpeedMode::Mach => speed_c * air.speed_of_sound_m_s,
+            };
+            let q_c = airdata::dynamic_pressure(air.density_kg_m3, v_c);
+            let t_req = q_c * laws.wing_area_m2 * laws.polar.cd(cl * q / q_c);
+            let rate = SPOOL_LEAD_RATE_FRACTION * t_max / laws.spool_time_s;
+            let lead = (2.0 * mass_kg * rate * (v_c - tas_m_s).abs()).sqrt();
+            if self.approach > 0.0 {
+                t_cmd.min(t_req + lead).max(t_idle)
+            } else {
+                t_cmd.max(t_req - lead).min(t_max)
+            }
+        } else {
+            t_cmd
         };
         let spool = t_max * dt_s / laws.spool_time_s;
         let thrust = self.thrust_n + (t_cmd - self.thrust_n).clamp(-spool, spool);
@@ -609,5 +673,58 @@ mod tests {
         // switch term pulls C_L up over the next steps.
         let [cl_c, _] = c.step(&laws, &pair, vb, gamma, x_m - 1.0, m, &below, DT);
         assert!(cl_c > cl_b + 1e-3, "{cl_b} -> {cl_c}");
+    }
+
+    /// The spool lead of a level speed change (module docs, "Spool lead"): after a Region 2
+    /// (5) entry, the thrust in Region 7 is bounded by the drag at the commanded speed plus
+    /// (minus) the excess the remaining error can absorb while spooling at the planned rate,
+    /// so full thrust 3 kt (idle 1 kt) from the command starts spooling at the full eq 5.30
+    /// rate; a new command entering Region 7 directly is not bounded.
+    #[test]
+    fn spool_lead_bounds_the_thrust_of_a_level_speed_change() {
+        let (laws, m) = dc9();
+        let h = 10_000.0 * M_PER_FT;
+        let a = air(h);
+        let w = m * STANDARD_GRAVITY_M_S2;
+        let (t_max, t_idle) = (laws.engine.max_thrust_n(h), laws.engine.idle_thrust_n(h));
+        let spool = laws.spool_step_n(h, DT);
+        let level_cl = |kias: f64| {
+            let v = airdata::tas_from_cas(kias * M_S_PER_KT, &a);
+            (
+                v,
+                w / (airdata::dynamic_pressure(a.density_kg_m3, v) * laws.wing_area_m2),
+            )
+        };
+        for (from, near, to, t0) in [(315.0, 327.0, 330.0, t_max), (265.0, 251.0, 250.0, t_idle)] {
+            let target = LongitudinalTarget::new(h, SpeedTarget::Ias(to * M_S_PER_KT), None);
+            let (v0, cl0) = level_cl(from);
+            let mut c = LongitudinalControl::new(cl0, t0);
+            c.command(&target);
+            let [_, t_a] = c.step(&laws, &target, v0, 0.0, h, m, &a, DT);
+            assert_eq!(t_a, t0, "{from} -> {to}");
+            let (v1, cl1) = level_cl(near);
+            let [cl_b, t_b] = c.step(&laws, &target, v1, 0.0, h, m, &a, DT);
+            assert_eq!(c.region(), Region::SteadyLevel);
+            let (vc, _) = level_cl(to);
+            let q = airdata::dynamic_pressure(a.density_kg_m3, v1);
+            let q_c = airdata::dynamic_pressure(a.density_kg_m3, vc);
+            let t_req = q_c * laws.wing_area_m2 * laws.polar.cd(cl_b * q / q_c);
+            let r = SPOOL_LEAD_RATE_FRACTION * t_max / laws.spool_time_s;
+            let lead = (2.0 * m * r * (vc - v1).abs()).sqrt();
+            if to > from {
+                assert!(t_req + lead < t0 - spool, "{t_req} {lead}");
+                assert!((t_b - (t0 - spool)).abs() < 1e-6, "{t0} -> {t_b}");
+            } else {
+                assert!(t_req - lead > t0 + spool, "{t_req} {lead}");
+                assert!((t_b - (t0 + spool)).abs() < 1e-6, "{t0} -> {t_b}");
+            }
+            // The same state reached by a new command straight into Region 7: the eq
+            // 5.5-5.6 law alone, entered bumplessly, holds the thrust where it was.
+            let mut c = LongitudinalControl::new(cl1, t0);
+            c.command(&target);
+            let [_, t_c] = c.step(&laws, &target, v1, 0.0, h, m, &a, DT);
+            assert_eq!(c.region(), Region::SteadyLevel);
+            assert!((t_c - t0).abs() < 0.5 * spool, "{t0} -> {t_c}");
+        }
     }
 }
