@@ -401,7 +401,16 @@ fn group_tables(
     members
         .into_iter()
         .map(|(axes, _, list)| {
-            let set_tables: Vec<&Table> = list.iter().map(|&i| &tables[i].0).collect();
+            let mut set_tables: Vec<&Table> = list.iter().map(|&i| &tables[i].0).collect();
+            // An odd set of more than one table gets a table of zeros with no sink: the
+            // interpolation then sweeps the set in pairs (two values per SSE2 register) with
+            // no one-table remainder, whose separate set-up cost more than the extra lane.
+            let zeros;
+            if set_tables.len() > 1 && set_tables.len() % 2 == 1 {
+                let first = set_tables[0];
+                zeros = Table::new(first.axes().to_vec(), vec![0.0; first.values().len()])?;
+                set_tables.push(&zeros);
+            }
             // Equal distinct-axis indices mean equal axes, so this does not fail in practice.
             Ok(TableGroup {
                 set: TableSet::new(&set_tables)?,
@@ -711,7 +720,7 @@ impl Aero {
             for (l, &a) in local.iter_mut().zip(&g.axes[..n]) {
                 *l = brackets[a];
             }
-            let out = &mut out[..g.sinks.len()];
+            let out = &mut out[..g.set.width()];
             // Brackets come from axes equal to the set's: cannot fail (NaN if it did).
             if g.set.eval_brackets_into(&local[..n], out).is_err() {
                 out.fill(f64::NAN);
