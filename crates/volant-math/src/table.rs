@@ -215,6 +215,15 @@ impl Axis {
     /// An axis with one breakpoint is constant along itself: index 0, fraction 0.
     #[inline]
     pub fn bracket(&self, x: f64) -> Result<Bracket, TableError> {
+        self.bracket_near(x, usize::MAX)
+    }
+
+    /// As [`Axis::bracket`], trying interval `hint` first (e.g. the one found last time):
+    /// the same answer, without the binary search when the input has stayed in that
+    /// interval, which along a simulated trajectory it nearly always has. Any `hint` is
+    /// valid; one that is not the interval (or not an interval) only costs the search.
+    #[inline]
+    pub fn bracket_near(&self, x: f64, hint: usize) -> Result<Bracket, TableError> {
         let bp = &self.breakpoints;
         let n = bp.len();
         if x.is_nan() {
@@ -234,9 +243,16 @@ impl Axis {
                 max: hi,
             });
         }
-        // Index of the first breakpoint greater than x, limited to an interior interval.
-        let upper = bp.partition_point(|&b| b <= x).clamp(1, n - 1);
-        let index = upper - 1;
+        // The last breakpoint at or below x, limited to an interior interval: the hinted
+        // interval when x lies in it (the first and last intervals extend outward, as the
+        // limit does), else by search.
+        let last = n - 2;
+        let index =
+            if hint <= last && (hint == 0 || bp[hint] <= x) && (hint == last || x < bp[hint + 1]) {
+                hint
+            } else {
+                bp.partition_point(|&b| b <= x).clamp(1, n - 1) - 1
+            };
         let fraction = (x - bp[index]) * self.inverse_widths[index];
         let fraction = match self.policy {
             OutOfRange::Clamp => fraction.clamp(0.0, 1.0),
@@ -725,6 +741,21 @@ mod tests {
     }
 
     proptest! {
+        /// Any hint, right, wrong or out of range, gives the bracket the search gives.
+        #[test]
+        fn hinted_bracket_is_the_searched_one(
+            x in -3.0f64..14.0, hint in 0usize..12, policy in 0usize..2,
+        ) {
+            let policy = [OutOfRange::Clamp, OutOfRange::Extrapolate][policy];
+            let a = axis("x", &[0.0, 1.0, 2.5, 3.0, 7.0, 8.0, 10.0], policy);
+            prop_assert_eq!(a.bracket_near(x, hint).unwrap(), a.bracket(x).unwrap());
+            // Exactly on breakpoints too.
+            for &b in a.breakpoints() {
+                prop_assert_eq!(a.bracket_near(b, hint).unwrap(), a.bracket(b).unwrap());
+            }
+            prop_assert_eq!(a.bracket_near(x, usize::MAX).unwrap(), a.bracket(x).unwrap());
+        }
+
         #[test]
         fn affine_functions_are_exact(x in 0.0f64..4.0, y in -1.0f64..2.0, z in 10.0f64..20.0) {
             let t = affine_table(OutOfRange::Clamp);

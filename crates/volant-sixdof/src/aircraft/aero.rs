@@ -53,6 +53,7 @@
 //! that uses it.
 
 use nalgebra::Vector3;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use volant_math::table::{Axis, Bracket, MAX_AXES, Table, TableError, TableSet};
 
 use super::Problem;
@@ -370,6 +371,8 @@ pub struct Aero {
     constant_terms: Vec<(f64, Sink)>,
     /// Distinct axes and the slot of their variable.
     axes: Vec<(Axis, usize)>,
+    /// Per distinct axis, the interval found last.
+    hints: Hints,
     /// Table terms grouped by their axes.
     groups: Vec<TableGroup>,
     n_controls: usize,
@@ -380,6 +383,27 @@ pub struct Aero {
     /// `r_ref - r_cg`, body axes, m.
     ref_from_cg_m: Vector3<f64>,
     control_names: Vec<String>,
+}
+
+/// The interval each distinct axis found last, tried first by the next lookup
+/// ([`Axis::bracket_near`], which gives the same answer for any hint): along a trajectory
+/// the inputs nearly always stay in their intervals, and the binary searches were a fifth
+/// of an evaluation. Relaxed atomics keep the model shareable between threads (a Monte
+/// Carlo flies one model on several); a hint is only written when it changes, and one
+/// written by another thread only costs a search.
+#[derive(Debug, Default)]
+struct Hints(Vec<AtomicUsize>);
+
+impl Hints {
+    fn new(n: usize) -> Self {
+        Self((0..n).map(|_| AtomicUsize::new(0)).collect())
+    }
+}
+
+impl Clone for Hints {
+    fn clone(&self) -> Self {
+        Self::new(self.0.len())
+    }
 }
 
 /// Groups table terms by their distinct axes (same axes, same order) into [`TableSet`]s of
@@ -590,6 +614,7 @@ impl Aero {
             force_axes: aero.force_axes,
             terms,
             constant_terms,
+            hints: Hints::new(axes.len()),
             axes,
             groups,
             n_controls: controls.inputs.len(),
@@ -703,14 +728,23 @@ impl Aero {
         // coefficient that uses one of them.
         let mut brackets = [Bracket::default(); MAX_DISTINCT_AXES];
         let mut all_bracketed = true;
-        for ((axis, slot), b) in self.axes.iter().zip(brackets.iter_mut()) {
-            *b = axis.bracket(s[*slot]).unwrap_or_else(|_| {
-                all_bracketed = false;
-                Bracket {
-                    index: 0,
-                    fraction: f64::NAN,
+        for (((axis, slot), b), hint) in self.axes.iter().zip(&mut brackets).zip(&self.hints.0) {
+            let last = hint.load(Ordering::Relaxed);
+            *b = match axis.bracket_near(s[*slot], last) {
+                Ok(found) => {
+                    if found.index != last {
+                        hint.store(found.index, Ordering::Relaxed);
+                    }
+                    found
                 }
-            });
+                Err(_) => {
+                    all_bracketed = false;
+                    Bracket {
+                        index: 0,
+                        fraction: f64::NAN,
+                    }
+                }
+            };
         }
         let mut sums = [0.0; 6];
         let mut local = [Bracket::default(); MAX_AXES];
