@@ -129,11 +129,8 @@ impl Recorder {
     /// Writes a Parquet file (Snappy compression), one `f64` column per channel.
     #[cfg(feature = "parquet")]
     pub fn write_parquet(&self, path: &Path) -> Result<(), OutputError> {
-        use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-        use arrow_schema::{DataType, Field, Schema};
-        use parquet::arrow::ArrowWriter;
-        use parquet::basic::Compression;
-        use parquet::file::properties::WriterProperties;
+        use arrow_array::{ArrayRef, Float64Array};
+        use arrow_schema::{DataType, Field};
         use std::sync::Arc;
 
         let mut fields = vec![Field::new(TIME_LABEL, DataType::Float64, false)];
@@ -144,20 +141,38 @@ impl Recorder {
                 self.column(i).collect::<Vec<_>>(),
             )));
         }
-        let schema = Arc::new(Schema::new(fields));
-        let batch = RecordBatch::try_new(schema.clone(), columns)
-            .map_err(|e| OutputError::Format(e.to_string()))?;
-        atomic_write(path, |w| {
-            let props = WriterProperties::builder()
-                .set_compression(Compression::SNAPPY)
-                .build();
-            let mut writer =
-                ArrowWriter::try_new(w, schema, Some(props)).map_err(std::io::Error::other)?;
-            writer.write(&batch).map_err(std::io::Error::other)?;
-            writer.close().map_err(std::io::Error::other)?;
-            Ok(())
-        })
+        write_parquet(path, fields, columns)
     }
+}
+
+/// Writes `columns` under `fields` as one Parquet file (Snappy), atomically: the shared
+/// writer of the time series and of the traffic tracks.
+#[cfg(feature = "parquet")]
+pub fn write_parquet(
+    path: &Path,
+    fields: Vec<arrow_schema::Field>,
+    columns: Vec<arrow_array::ArrayRef>,
+) -> Result<(), OutputError> {
+    use arrow_array::RecordBatch;
+    use arrow_schema::Schema;
+    use parquet::arrow::ArrowWriter;
+    use parquet::basic::Compression;
+    use parquet::file::properties::WriterProperties;
+    use std::sync::Arc;
+
+    let schema = Arc::new(Schema::new(fields));
+    let batch = RecordBatch::try_new(schema.clone(), columns)
+        .map_err(|e| OutputError::Format(e.to_string()))?;
+    atomic_write(path, |w| {
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .build();
+        let mut writer =
+            ArrowWriter::try_new(w, schema, Some(props)).map_err(std::io::Error::other)?;
+        writer.write(&batch).map_err(std::io::Error::other)?;
+        writer.close().map_err(std::io::Error::other)?;
+        Ok(())
+    })
 }
 
 impl From<csv::Error> for OutputError {

@@ -893,11 +893,8 @@ pub fn write_tracks(run: &TrafficRun, path: &Path) -> Result<(), volant_sim::Out
 /// the large runs where a columnar file is what the analysis tools read.
 #[cfg(feature = "parquet")]
 pub fn write_tracks_parquet(run: &TrafficRun, path: &Path) -> Result<(), volant_sim::OutputError> {
-    use arrow_array::{ArrayRef, Float64Array, Int32Array, RecordBatch, StringArray};
-    use arrow_schema::{DataType, Field, Schema};
-    use parquet::arrow::ArrowWriter;
-    use parquet::basic::Compression;
-    use parquet::file::properties::WriterProperties;
+    use arrow_array::{ArrayRef, Float64Array, Int32Array, StringArray};
+    use arrow_schema::{DataType, Field};
     use std::sync::Arc;
 
     let value = |k: usize| -> ArrayRef {
@@ -927,19 +924,7 @@ pub fn write_tracks_parquet(run: &TrafficRun, path: &Path) -> Result<(), volant_
             Field::new(name, ty, false)
         })
         .collect();
-    let schema = Arc::new(Schema::new(fields));
-    let batch = RecordBatch::try_new(schema.clone(), columns)
-        .map_err(|e| volant_sim::OutputError::Format(e.to_string()))?;
-    volant_sim::output::atomic_write(path, |w| {
-        let props = WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
-            .build();
-        let mut writer =
-            ArrowWriter::try_new(w, schema, Some(props)).map_err(std::io::Error::other)?;
-        writer.write(&batch).map_err(std::io::Error::other)?;
-        writer.close().map_err(std::io::Error::other)?;
-        Ok(())
-    })
+    volant_sim::recorder::write_parquet(path, fields, columns)
 }
 
 /// Writes the per-aircraft plots (altitude and IAS against time, the ground track) into
