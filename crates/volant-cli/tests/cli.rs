@@ -775,9 +775,26 @@ fn traffic_run_prints_refusals_and_bad_files_name_the_field() {
     .unwrap();
     let err = fails(&["run", "bad2.toml"], dir.path());
     assert!(err.starts_with("error: bad2.toml: line 4:"), "{err}");
-    let err = fails(
-        &["run", "traffic/constant-ias-climb", "--format", "parquet"],
-        dir.path(),
-    );
-    assert!(err.contains("--format"), "{err}");
+    // Parquet tracks with a build that has the writer, a clear error without it.
+    let args = [
+        "run",
+        "traffic/constant-ias-climb",
+        "--format",
+        "parquet",
+        "--out",
+        "pq",
+    ];
+    if cfg!(feature = "parquet") {
+        let out = volant(&args, dir.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(dir.path().join("pq/tracks.parquet").exists());
+        assert!(!dir.path().join("pq/tracks.csv").exists());
+    } else {
+        let err = fails(&args, dir.path());
+        assert!(err.contains("parquet"), "{err}");
+    }
 }
