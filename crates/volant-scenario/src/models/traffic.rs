@@ -696,14 +696,7 @@ impl Traffic {
                             self.record(i, ac, t1, &mut rows, &mut stopped, &mut stops);
                         }
                     }
-                    Err(message) => {
-                        stopped[i] = true;
-                        stops.push(LogEntry {
-                            time_s: t,
-                            id: self.aircraft[i].id.clone(),
-                            message,
-                        });
-                    }
+                    Err(message) => self.stop(i, t, message, &mut stopped, &mut stops),
                 }
             }
             if (k + 1) % report_every == 0 {
@@ -741,6 +734,23 @@ impl Traffic {
             .air_sample(StandardDay.state(altitude_m)?, altitude_m))
     }
 
+    /// Stops aircraft `i` at `t` and logs why.
+    fn stop(
+        &self,
+        i: usize,
+        t: f64,
+        message: String,
+        stopped: &mut [bool],
+        stops: &mut Vec<LogEntry>,
+    ) {
+        stopped[i] = true;
+        stops.push(LogEntry {
+            time_s: t,
+            id: self.aircraft[i].id.clone(),
+            message,
+        });
+    }
+
     /// Appends the row of aircraft `i` at `t`; a row that would hold a non-finite value
     /// stops the aircraft instead.
     fn record(
@@ -754,14 +764,7 @@ impl Traffic {
     ) {
         match self.row(i, ac, t) {
             Ok(row) => rows.push(row),
-            Err(message) => {
-                stopped[i] = true;
-                stops.push(LogEntry {
-                    time_s: t,
-                    id: self.aircraft[i].id.clone(),
-                    message,
-                });
-            }
+            Err(message) => self.stop(i, t, message, stopped, stops),
         }
     }
 
