@@ -205,10 +205,40 @@ impl Ellipsoid {
 
     /// Isometric latitude psi = atanh(sin lat) - e atanh(e sin lat), the Mercator ordinate
     /// along which rhumb lines are straight.
+    ///
+    /// `atanh(sin lat)` is taken as `ln((1 + |sin lat|) / cos lat)` with the sign of the
+    /// latitude: near the poles `atanh` of a sine close to 1 loses digits that this form
+    /// keeps (its error is a few units of the last place times sec(lat), the conditioning
+    /// of the function itself).
     pub fn isometric_latitude(&self, lat: f64) -> f64 {
-        let e = self.e2().sqrt();
-        let s = lat.sin();
-        s.atanh() - e * (e * s).atanh()
+        let (s, c) = lat.sin_cos();
+        Self::conformal_atanh(s, c) - self.eccentric_atanh(s)
+    }
+
+    /// `atanh(s)` for `s = sin(lat)`, `c = cos(lat)`: `ln((1 + |s|) / c)` with the sign of
+    /// `s`.
+    #[inline]
+    fn conformal_atanh(s: f64, c: f64) -> f64 {
+        ((1.0 + s.abs()) / c).ln().copysign(s)
+    }
+
+    /// `e atanh(e s)` for `s` = sin(lat), the ellipsoid's term of the isometric latitude.
+    /// For the Earth (and any ellipsoid with `e^2 <= 0.01`) it is the series
+    /// `e^2 s (1 + u/3 + u^2/5 + ... + u^6/13)` in `u = e^2 s^2`, whose next term is below
+    /// 1e-17 absolute: seven multiply-adds instead of a logarithm.
+    #[inline]
+    fn eccentric_atanh(&self, s: f64) -> f64 {
+        let e2 = self.e2();
+        if e2 > 0.01 {
+            let e = e2.sqrt();
+            return e * (e * s).atanh();
+        }
+        // Estrin's scheme: pairs of terms in parallel, not one chain of seven.
+        let u = e2 * s * s;
+        let u2 = u * u;
+        let low = (1.0 + u * (1.0 / 3.0)) + u2 * (1.0 / 5.0 + u * (1.0 / 7.0));
+        let high = (1.0 / 9.0 + u * (1.0 / 11.0)) + u2 * (1.0 / 13.0);
+        e2 * s * (low + u2 * u2 * high)
     }
 
     /// Rhumb line (loxodrome) from `from` to `to` on the ellipsoid: the constant true
@@ -237,16 +267,15 @@ impl Ellipsoid {
     /// same function as [`Ellipsoid::isometric_latitude`], to rounding; a test holds them
     /// together).
     pub fn rhumb_point(&self, g: &Geodetic) -> RhumbPoint {
-        let (s, c) = g.lat.sin_cos();
+        let (s, c) = crate::units::sin_cos_within_half_turn(g.lat);
         let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
         let (s4, c4) = (2.0 * s2 * c2, (c2 - s2) * (c2 + s2));
         let s6 = s4 * c2 + c4 * s2;
         let s8 = 2.0 * s4 * c4;
-        let e = self.e2().sqrt();
         RhumbPoint {
             lat: g.lat,
             lon: g.lon,
-            isometric: s.atanh() - e * (e * s).atanh(),
+            isometric: Self::conformal_atanh(s, c) - self.eccentric_atanh(s),
             arc: self.meridian_arc_series(g.lat, [s2, s4, s6, s8]),
         }
     }
@@ -555,6 +584,25 @@ mod tests {
         assert!((v.norm() - 100.0).abs() < 1e-12);
     }
 
+    /// The isometric latitude against the closed form `atanh(sin lat) - e atanh(e sin lat)`
+    /// evaluated in 40-digit arithmetic (mpmath), to a few units of the last place times
+    /// sec(lat); the rhumb point's, from its own sine and cosine, alike.
+    #[test]
+    fn isometric_latitude_to_the_last_places() {
+        for (deg, psi) in [
+            (45.0, 0.876_634_653_434_598_9),
+            (60.0, 1.311_150_661_784_271_7),
+            (-89.9, -7.037_249_616_490_683_8),
+            (89.99, 9.339_834_950_631_957),
+        ] {
+            let lat = f64::to_radians(deg);
+            let tol = 8.0 * f64::EPSILON / lat.cos();
+            let g = Geodetic::new(lat, 0.0, 0.0);
+            assert!((WGS84.isometric_latitude(lat) - psi).abs() < tol, "{deg}");
+            assert!((WGS84.rhumb_point(&g).isometric - psi).abs() < tol, "{deg}");
+        }
+    }
+
     proptest! {
         /// Round trip geodetic -> ECEF -> geodetic to 1e-9 deg and 1 mm from 10 km below
         /// the ellipsoid to 40000 km above, at every latitude including the poles.
@@ -602,14 +650,31 @@ mod tests {
             prop_assert!((d - m).abs() < 1e-6);
         }
 
+        /// The series of the eccentric term of the isometric latitude is its logarithmic
+        /// form to a few units of the last place, on the Earth and on an ellipsoid flat
+        /// enough to take the logarithm instead (e^2 = 0.02).
+        #[test]
+        fn eccentric_term_series_is_its_logarithm(lat in -89.99f64..89.99) {
+            let s = lat.to_radians().sin();
+            let e = WGS84.e2().sqrt();
+            let exact = e * (e * s).atanh();
+            prop_assert!((WGS84.eccentric_atanh(s) - exact).abs() <= 4.0 * f64::EPSILON * exact.abs());
+            let flat = Ellipsoid { a: 1.0, f: 0.01005 };
+            let e = flat.e2().sqrt();
+            prop_assert!(flat.e2() > 0.01);
+            prop_assert_eq!(flat.eccentric_atanh(s), e * (e * s).atanh());
+        }
+
         /// The rhumb point's shared trigonometry gives the meridian arc and the isometric
-        /// latitude of their own functions, to rounding (1e-9 m of arc).
+        /// latitude of their own functions, to rounding (1e-9 m of arc; units of the last
+        /// place of the isometric latitude times sec(lat), its own conditioning).
         #[test]
         fn rhumb_point_is_its_parts(lat in -89.9f64..89.9) {
             let g = Geodetic::from_degrees(lat, 10.0, 0.0);
             let p = WGS84.rhumb_point(&g);
             prop_assert!((p.arc - WGS84.meridian_arc(g.lat)).abs() < 1e-8, "{}", p.arc - WGS84.meridian_arc(g.lat));
-            prop_assert!((p.isometric - WGS84.isometric_latitude(g.lat)).abs() < 1e-14);
+            let conditioning = 1.0 / g.lat.cos();
+            prop_assert!((p.isometric - WGS84.isometric_latitude(g.lat)).abs() < 8.0 * f64::EPSILON * conditioning);
         }
     }
 }
