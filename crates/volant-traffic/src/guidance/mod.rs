@@ -24,20 +24,22 @@
 //! - the dynamic fix is placed when the capture segment is chosen and again when the
 //!   segment advances or the fix is passed without a merge, never beyond the leading fix;
 //! - the merge test of automatic and vectored capture is `|delta| <= l_turn` (section
-//!   8.4.2), not the "one turn radius" of section 12.5's prose.
+//!   8.4.2), not the "one turn radius" of section 12.5's prose, with the fix capture
+//!   radius (0.1 nm) as its floor: `l_turn` vanishes for an aircraft flying along the
+//!   segment, which the seed's test alone would never merge, however close.
 
 pub mod geometry;
 
 use crate::corrections::route_damping::damping_term;
 use crate::lateral::{TurnDirection, shortest_error};
 use geometry::{
-    Ne, REVERSAL_RAD, angle_between, bearing, capture_segment, distance_to_go, dot,
+    Ne, REVERSAL_RAD, angle_between, bearing, capture_segment, distance_to_go,
     dynamic_fix_offset_m, heading_intercepts, intercept_angle, lateral_distance, merge_distance_m,
     norm, transition_distance_m, unit, wind_corrected_heading,
 };
 use std::collections::HashMap;
 use volant_math::geodesy::{Geodetic, RhumbPoint, WGS84};
-use volant_math::units::{M_PER_NMI, wrap_two_pi};
+use volant_math::units::{M_PER_NMI, sin_cos_within_half_turn, wrap_pi, wrap_two_pi};
 
 /// The capture radius of a fix, m (section 8.2: 0.1 nm).
 pub const CAPTURE_RADIUS_M: f64 = 0.1 * M_PER_NMI;
@@ -709,7 +711,7 @@ impl Guidance {
                 let segment = self.best_segment(airspace, route, &now.position);
                 let leg = &r.legs[segment];
                 let delta = lateral_distance(r.to_lead(&now.position, segment), leg.direction);
-                if self.merges(delta, leg.direction, now) {
+                if self.merges(delta, leg, now) {
                     return self.merge(airspace, route, segment, now, log);
                 }
                 let warn = !warned && !heading_intercepts(vector_rad, leg.bearing, delta);
@@ -745,8 +747,8 @@ impl Guidance {
                     lead = r.to_lead(&now.position, segment);
                     placed = Some(dynamic_fix(airspace, route, segment, now));
                 }
-                let d = r.legs[segment].direction;
-                if self.merges(lateral_distance(lead, d), d, now) {
+                let leg = &r.legs[segment];
+                if self.merges(lateral_distance(lead, leg.direction), leg, now) {
                     return self.merge(airspace, route, segment, now, log);
                 }
                 let mut to_target = now.position.vector_to(&target, &WGS84);
@@ -771,12 +773,14 @@ impl Guidance {
         }
     }
 
-    /// Section 8.4.2: time to merge onto a segment of unit direction `direction` at
-    /// lateral distance `delta`.
-    fn merges(&self, delta: f64, direction: Ne, now: &Situation) -> bool {
-        let (sin, cos) = now.heading_rad.sin_cos();
-        let cos_angle = dot([cos, sin], direction).clamp(-1.0, 1.0);
-        delta.abs() <= merge_distance_m(now.turn_radius_m, cos_angle)
+    /// Section 8.4.2: time to merge onto the segment of `leg` at lateral distance `delta`
+    /// (the angle of eq 8.10 is the heading's from the segment's bearing): within `l_turn`, or within [`CAPTURE_RADIUS_M`] of the
+    /// line. The seed's test alone never merges an aircraft flying along the line a
+    /// metre beside it (`l_turn` vanishes with the angle); the capture radius, the
+    /// seed's own "at the fix" distance, is the floor.
+    fn merges(&self, delta: f64, leg: &Leg, now: &Situation) -> bool {
+        let cos_angle = sin_cos_within_half_turn(wrap_pi(now.heading_rad - leg.bearing)).1;
+        delta.abs() <= merge_distance_m(now.turn_radius_m, cos_angle).max(CAPTURE_RADIUS_M)
     }
 
     /// The end of a capture: route following from `segment` on, from this step.
@@ -1071,6 +1075,33 @@ mod tests {
             assert!((s.distance_to_go_m.unwrap() - (1.0 - f) * d).abs() < 1e-5);
             let steer = g.step(&a, &now, &mut |_| {});
             assert!((steer.heading_rad.unwrap() - b).abs() < 1e-9);
+        }
+    }
+
+    /// An aircraft flying along a segment a little beside it merges at once, by automatic
+    /// or vectored capture: `l_turn` is zero there, and the capture radius is the floor. At
+    /// twice the capture radius, parallel, it does not merge (`l_turn` is still zero).
+    #[test]
+    fn parallel_beside_the_line_merges() {
+        let mut a = Airspace::default();
+        a.add_fix("A", 40.0, -75.0).unwrap();
+        a.add_fix("B", 41.3, -73.2).unwrap();
+        let r = a.add_route("R", &["A", "B"]).unwrap();
+        let (b, d) = WGS84.rhumb_line(&a.fixes[0].position, &a.fixes[1].position);
+        let on = WGS84.rhumb_destination(&a.fixes[0].position, b, 0.3 * d);
+        for (beside_m, merged) in [(1.0, true), (150.0, true), (2.0 * CAPTURE_RADIUS_M, false)] {
+            let p = WGS84.rhumb_destination(&on, b + std::f64::consts::FRAC_PI_2, beside_m);
+            let now = situation(p.lat.to_degrees(), p.lon.to_degrees(), b.to_degrees(), 1.6);
+            for method in [CaptureMethod::Automatic, CaptureMethod::Vectored] {
+                let mut g = Guidance::new(TRANSITION_MARGIN, 0.0);
+                let mut captured = false;
+                g.capture(&a, r, method, b, &now, &mut |_| {});
+                g.step(&a, &now, &mut |e| {
+                    captured |= matches!(e, Event::Captured { .. })
+                });
+                assert_eq!(captured, merged, "{beside_m} m, {method:?}");
+                assert_eq!(matches!(g.mode(), Mode::Route { .. }), merged);
+            }
         }
     }
 
