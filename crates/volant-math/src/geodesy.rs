@@ -267,7 +267,7 @@ impl Ellipsoid {
     /// same function as [`Ellipsoid::isometric_latitude`], to rounding; a test holds them
     /// together).
     pub fn rhumb_point(&self, g: &Geodetic) -> RhumbPoint {
-        let (s, c) = crate::units::sin_cos_within_half_turn(g.lat);
+        let (s, c) = crate::trig::sin_cos_within_half_turn(g.lat);
         let (s2, c2) = (2.0 * s * c, (c - s) * (c + s));
         let (s4, c4) = (2.0 * s2 * c2, (c2 - s2) * (c2 + s2));
         let s6 = s4 * c2 + c4 * s2;

@@ -25,6 +25,7 @@ pub mod diagnostics;
 pub mod geodesy;
 pub mod rotation;
 pub mod table;
+pub mod trig;
 pub mod units;
 
 pub use geodesy::{Ellipsoid, Geodetic, RhumbPoint, WGS84};

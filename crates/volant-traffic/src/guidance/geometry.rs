@@ -35,10 +35,11 @@ pub fn norm(a: Ne) -> f64 {
     (a[0] * a[0] + a[1] * a[1]).sqrt()
 }
 
-/// The bearing of a vector, rad, in (-pi, pi] (0 north, pi/2 east).
+/// The bearing of a vector, rad, in (-pi, pi] (0 north, pi/2 east), by
+/// [`volant_math::trig::atan2`] (a direct-to and a capture take one at every step).
 #[inline]
 pub fn bearing(a: Ne) -> f64 {
-    a[1].atan2(a[0])
+    volant_math::trig::atan2(a[1], a[0])
 }
 
 /// Eqs 8.19-8.21: the radius of a level turn at true airspeed `tas_m_s` and bank

@@ -39,7 +39,8 @@ use geometry::{
 };
 use std::collections::HashMap;
 use volant_math::geodesy::{Geodetic, RhumbPoint, WGS84};
-use volant_math::units::{M_PER_NMI, sin_cos_within_half_turn, wrap_pi, wrap_two_pi};
+use volant_math::trig::sin_cos_within_half_turn;
+use volant_math::units::{M_PER_NMI, wrap_pi, wrap_two_pi};
 
 /// The capture radius of a fix, m (section 8.2: 0.1 nm).
 pub const CAPTURE_RADIUS_M: f64 = 0.1 * M_PER_NMI;
