@@ -24,7 +24,7 @@ impl Example {
 }
 
 /// Every embedded example.
-pub const EXAMPLES: [Example; 26] = [
+pub const EXAMPLES: [Example; 33] = [
     Example {
         name: "textbook/mass-spring-damper",
         path: "crates/volant-scenario/scenarios/textbook/mass_spring_damper.toml",
@@ -154,6 +154,41 @@ pub const EXAMPLES: [Example; 26] = [
         name: "traffic/vv17-segment-transitions",
         path: "crates/volant-scenario/scenarios/traffic/vv17_segment_transitions.toml",
         text: include_str!("../scenarios/traffic/vv17_segment_transitions.toml"),
+    },
+    Example {
+        name: "traffic/vv18-piloted-fte-250kt",
+        path: "crates/volant-scenario/scenarios/traffic/vv18_piloted_fte_250kt.toml",
+        text: include_str!("../scenarios/traffic/vv18_piloted_fte_250kt.toml"),
+    },
+    Example {
+        name: "traffic/vv19-piloted-fte-300kt",
+        path: "crates/volant-scenario/scenarios/traffic/vv19_piloted_fte_300kt.toml",
+        text: include_str!("../scenarios/traffic/vv19_piloted_fte_300kt.toml"),
+    },
+    Example {
+        name: "traffic/vv20-fms-fte-250kt",
+        path: "crates/volant-scenario/scenarios/traffic/vv20_fms_fte_250kt.toml",
+        text: include_str!("../scenarios/traffic/vv20_fms_fte_250kt.toml"),
+    },
+    Example {
+        name: "traffic/vv21-fms-fte-300kt",
+        path: "crates/volant-scenario/scenarios/traffic/vv21_fms_fte_300kt.toml",
+        text: include_str!("../scenarios/traffic/vv21_fms_fte_300kt.toml"),
+    },
+    Example {
+        name: "traffic/vv22-gps",
+        path: "crates/volant-scenario/scenarios/traffic/vv22_gps.toml",
+        text: include_str!("../scenarios/traffic/vv22_gps.toml"),
+    },
+    Example {
+        name: "traffic/vv23-vor-dme-segment",
+        path: "crates/volant-scenario/scenarios/traffic/vv23_vor_dme_segment.toml",
+        text: include_str!("../scenarios/traffic/vv23_vor_dme_segment.toml"),
+    },
+    Example {
+        name: "traffic/vv24-vor-dme-route",
+        path: "crates/volant-scenario/scenarios/traffic/vv24_vor_dme_route.toml",
+        text: include_str!("../scenarios/traffic/vv24_vor_dme_route.toml"),
     },
 ];
 

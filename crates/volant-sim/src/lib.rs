@@ -11,6 +11,8 @@
 //! - Output: the [`Schema`] and [`Cell`]s of a run's rows, the [`RowSink`]s that take them
 //!   (the streaming [`TableWriter`] for CSV and Parquet, the in-memory [`Recorder`],
 //!   [`ColumnStats`], the plot buffers of [`plot`]), all written atomically.
+//! - [`random`]: Gauss-Markov error processes, discretized exactly, and reproducible random
+//!   streams per entity and purpose.
 //!
 //! ```
 //! use volant_sim::{Channel, Drive, Method, PlantLoop, System, drive_recorded};
@@ -41,6 +43,7 @@ pub mod integrate;
 pub mod output;
 pub mod plant;
 pub mod plot;
+pub mod random;
 pub mod recorder;
 pub mod simulation;
 pub mod system;

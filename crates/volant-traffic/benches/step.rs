@@ -119,6 +119,7 @@ fn guidance(c: &mut Criterion) {
         track_rad: bearing + 0.0175,
         turn_radius_m: 4_000.0,
         fte_m: 0.0,
+        fte_track_rad: 0.0,
     };
     c.bench_function("guidance: rhumb point of the position", |b| {
         b.iter(|| WGS84.rhumb_point(black_box(&on)))

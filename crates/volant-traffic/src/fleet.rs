@@ -25,12 +25,13 @@ use crate::corrections::Corrections;
 use crate::eom::{
     AirSample, AircraftState, Controls, derived, dis_position, steady_flight_controls,
 };
-use crate::guidance::geometry::turn_radius_m;
+use crate::guidance::geometry::{norm, turn_radius_m};
 use crate::guidance::{Airspace, CaptureMethod, Guidance, Mode, Situation, Status};
 use crate::integrate::{Integrator, StepError};
 use crate::lateral::TurnDirection;
 use crate::longitudinal::SpeedTarget;
 use crate::longitudinal_design::DesignError;
+use crate::navigation::{Equipment, Models, Navigation, NavigationKind};
 use crate::pilot::{Clearance, CommandError, ControlLaws, FlightControl};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -46,7 +47,7 @@ use volant_sim::plot::PlotSpec;
 use volant_sim::{Cell, Column, EventHit, Flow, RowSink, RunError, Schema, Simulation};
 
 /// The columns of the fleet's rows, in order.
-pub const COLUMNS: [&str; 29] = [
+pub const COLUMNS: [&str; 34] = [
     "time_s",
     "id",
     "lat_deg",
@@ -76,6 +77,11 @@ pub const COLUMNS: [&str; 29] = [
     "to_fix",
     "cross_track_m",
     "distance_to_go_m",
+    "nav_lat_deg",
+    "nav_lon_deg",
+    "nav_error_m",
+    "navaid",
+    "fte_m",
 ];
 
 /// The numeric columns of a row other than `time_s`, `id` and `region`, in order.
@@ -294,15 +300,20 @@ struct Flying {
     steps: u64,
     last_time_s: f64,
     guidance: Guidance,
+    navigation: Navigation,
     log: Vec<(f64, LogKind, String)>,
 }
 
-/// A row's values and the guidance columns, made in parallel.
+/// A row's values and the guidance and navigation columns, made in parallel.
 #[derive(Debug, Clone, Copy)]
 struct Row {
     values: [f64; VALUES],
     mode: &'static str,
     status: Status,
+    /// Believed latitude and longitude, deg, and the distance from the true position, m.
+    nav: [f64; 3],
+    navaid: Option<usize>,
+    fte_m: f64,
 }
 
 /// The fleet; see the module documentation.
@@ -316,6 +327,8 @@ pub struct Fleet {
     index_of: HashMap<String, usize>,
     aircraft: Vec<Flying>,
     airspace: Airspace,
+    seed: u64,
+    models: Models,
     rows: Vec<Option<Row>>,
     wall_s: f64,
 }
@@ -331,6 +344,7 @@ impl Fleet {
         if !(step_s.is_finite() && step_s > 0.0) {
             return Err(FleetError::Step(step_s));
         }
+        let models = Models::new(step_s).map_err(|_| FleetError::Step(step_s))?;
         Ok(Self {
             step_s,
             k: 0,
@@ -340,6 +354,8 @@ impl Fleet {
             index_of: HashMap::new(),
             aircraft: Vec::new(),
             airspace: Airspace::default(),
+            seed: 0,
+            models,
             rows: Vec::new(),
             wall_s: 0.0,
         })
@@ -420,6 +436,7 @@ impl Fleet {
             steps: 0,
             last_time_s: self.time_s(),
             guidance: t.laws.guidance(),
+            navigation: Navigation::default(),
             log: Vec::new(),
         });
         self.ids.push(id.into());
@@ -437,6 +454,21 @@ impl Fleet {
     /// Replaces the airspace.
     pub fn set_airspace(&mut self, airspace: Airspace) {
         self.airspace = airspace;
+    }
+
+    /// The seed of every random draw (default 0): set it before equipping aircraft
+    /// ([`Fleet::equip`]).
+    pub fn set_seed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    /// Gives aircraft `i` its navigation and flight technical error, their random
+    /// processes drawn from the fleet's seed and the aircraft's id (see
+    /// [`crate::navigation`]).
+    pub fn equip(&mut self, i: usize, equipment: &Equipment) -> Result<(), FleetError> {
+        let id = self.ids.get(i).ok_or(FleetError::UnknownAircraft(i))?;
+        self.aircraft[i].navigation = Navigation::new(equipment, &self.models, self.seed, id);
+        Ok(())
     }
 
     /// Starts aircraft `i` capturing route `route` by `method` (a vectored capture on its
@@ -618,10 +650,12 @@ impl Flying {
     /// Steps `from..to` (fleet step indices) at `dt`: at each step the commands due, the
     /// lateral guidance, then the control laws and the integrator; at the end the commands
     /// due at `to`, so that a row recorded there shows them in force.
+    #[allow(clippy::too_many_arguments)]
     fn fly(
         &mut self,
         t: &FleetType,
         airspace: &Airspace,
+        models: &Models,
         wind: &Wind,
         from: u64,
         to: u64,
@@ -639,8 +673,10 @@ impl Flying {
             let step = air_at(wind, self.state.altitude_m)
                 .map_err(Halt::Air)
                 .and_then(|air| {
-                    if !matches!(self.guidance.mode(), Mode::Heading) {
-                        self.steer(t, airspace, air.wind_ne_m_s, time);
+                    if !(self.navigation.is_perfect()
+                        && matches!(self.guidance.mode(), Mode::Heading))
+                    {
+                        self.steer(t, airspace, models, air.wind_ne_m_s, time);
                     }
                     self.controls = self.control.step(&t.laws, &self.state, &air, dt);
                     t.integrator
@@ -678,6 +714,7 @@ impl Flying {
             track_rad: s.heading_rad + drift,
             turn_radius_m: s.tas_m_s * s.tas_m_s * t.radius_per_v2,
             fte_m: 0.0,
+            fte_track_rad: 0.0,
         }
     }
 
@@ -686,11 +723,40 @@ impl Flying {
         self.situation_in(t, wind.horizontal(self.state.altitude_m).0)
     }
 
-    /// One step of the lateral guidance: it steers the heading logic, or hands a heading
-    /// back to it, and logs what it did.
-    fn steer(&mut self, t: &FleetType, airspace: &Airspace, wind_ne_m_s: [f64; 2], time: f64) {
-        let now = self.situation_in(t, wind_ne_m_s);
+    /// One step of navigation and the lateral guidance: the navigation errors advance,
+    /// the guidance (from the believed position, with the FTE offset) steers the heading
+    /// logic or hands a heading back to it, and each logs what it did.
+    fn steer(
+        &mut self,
+        t: &FleetType,
+        airspace: &Airspace,
+        models: &Models,
+        wind_ne_m_s: [f64; 2],
+        time: f64,
+    ) {
+        let mut now = self.situation_in(t, wind_ne_m_s);
         let log = &mut self.log;
+        if !self.navigation.is_perfect() {
+            let [offset, rate] = self.navigation.advance(
+                models,
+                airspace,
+                &now.position,
+                self.guidance.mode(),
+                &mut |e| log.push((time, LogKind::Guidance, e.describe(airspace))),
+            );
+            if self.navigation.kind() != NavigationKind::Perfect {
+                let b = self
+                    .navigation
+                    .believed(airspace, &self.state.position(), &now.position);
+                now.position = volant_math::WGS84.rhumb_point(&b.position);
+            }
+            // Eq 8.6's delta_FTE is the negative of the offset flown (crate::navigation::fte).
+            now.fte_m = -offset;
+            now.fte_track_rad = (rate / self.state.tas_m_s).clamp(-1.0, 1.0).asin();
+        }
+        if matches!(self.guidance.mode(), Mode::Heading) {
+            return;
+        }
         let steer = self.guidance.step(airspace, &now, &mut |e| {
             log.push((time, LogKind::Guidance, e.describe(airspace)));
         });
@@ -797,14 +863,31 @@ impl Flying {
             dis[1],
             dis[2],
         ];
-        let status = self
-            .guidance
-            .status(airspace, &volant_math::WGS84.rhumb_point(&s.position()));
+        let position = s.position();
+        let point = volant_math::WGS84.rhumb_point(&position);
+        let status = self.guidance.status(airspace, &point);
+        let believed = self.navigation.believed(airspace, &position, &point);
+        let nav_error_m = if believed.position == position {
+            0.0
+        } else {
+            norm(point.vector_to(
+                &volant_math::WGS84.rhumb_point(&believed.position),
+                &volant_math::WGS84,
+            ))
+        };
+        let nav = [
+            believed.position.lat * DEG_PER_RAD,
+            believed.position.lon * DEG_PER_RAD,
+            nav_error_m,
+        ];
         match v.iter().position(|x| !x.is_finite()) {
             None => Ok(Row {
                 values: v,
                 mode: self.guidance.mode().label(),
                 status,
+                nav,
+                navaid: believed.navaid,
+                fte_m: self.navigation.fte_offset_m(),
             }),
             Some(k) => Err(Halt::NotFinite {
                 column: COLUMNS[if k < 17 { k + 2 } else { k + 3 }],
@@ -819,7 +902,7 @@ impl Simulation for Fleet {
         let columns = COLUMNS
             .iter()
             .map(|&c| match c {
-                "id" | "guidance" | "route" | "to_fix" => Column::text(c),
+                "id" | "guidance" | "route" | "to_fix" | "navaid" => Column::text(c),
                 "region" | "segment" => Column::int(c),
                 _ => Column::float(c),
             })
@@ -844,11 +927,12 @@ impl Simulation for Fleet {
         let start = std::time::Instant::now();
         let to = ((until_s / self.step_s) - 1e-9).ceil().max(self.k as f64) as u64;
         let (from, dt) = (self.k, self.step_s);
-        let (types, airspace, wind) = (&self.types, &self.airspace, &self.wind);
+        let (types, airspace, models, wind) =
+            (&self.types, &self.airspace, &self.models, &self.wind);
         self.aircraft
             .par_iter_mut()
             .with_min_len(64)
-            .for_each(|a| a.fly(&types[a.type_index], airspace, wind, from, to, dt));
+            .for_each(|a| a.fly(&types[a.type_index], airspace, models, wind, from, to, dt));
         self.k = to;
         self.wall_s += start.elapsed().as_secs_f64();
         Ok(Flow::Running)
@@ -873,6 +957,7 @@ impl Simulation for Fleet {
             });
         let fixes = self.airspace.fixes();
         let routes = self.airspace.routes();
+        let navaids = self.airspace.navaids();
         let mut cells = [Cell::Float(0.0); COLUMNS.len()];
         cells[0] = Cell::Float(t);
         for ((r, id), a) in self.rows.iter().zip(&self.ids).zip(&self.aircraft) {
@@ -897,6 +982,13 @@ impl Simulation for Fleet {
                 .map_or(Cell::Empty, |i| Cell::Text(fixes[i].name.as_str()));
             cells[27] = st.cross_track_m.map_or(Cell::Empty, Cell::Float);
             cells[28] = st.distance_to_go_m.map_or(Cell::Empty, Cell::Float);
+            for (c, x) in cells[29..32].iter_mut().zip(&r.nav) {
+                *c = Cell::Float(*x);
+            }
+            cells[32] = r
+                .navaid
+                .map_or(Cell::Empty, |i| Cell::Text(navaids[i].name.as_str()));
+            cells[33] = Cell::Float(r.fte_m);
             sink.write_row(&cells)?;
         }
         self.wall_s += start.elapsed().as_secs_f64();

@@ -95,6 +95,7 @@ pub mod lateral;
 pub mod longitudinal;
 pub mod longitudinal_design;
 pub mod map;
+pub mod navigation;
 pub mod pilot;
 
 pub use aircraft_type::{AircraftType, Configuration, FlapConfig, TypeError};

@@ -11,12 +11,22 @@
 //! duration_s = 600.0
 //! step_s = 0.5              # default 0.5 (the TGF step)
 //! output_interval_s = 1.0   # default: step_s
-//! seed = 1                  # default 0; recorded in the summary (nothing random yet)
+//! seed = 1                  # default 0; every random draw (navigation errors, FTE) follows it
 //! control_laws = "volant"   # default; "seed": the longitudinal law as the seed prints it
 //! [[wind]]
 //! altitude_ft = 10000.0
 //! from_deg = 270.0
 //! speed_kt = 40.0
+//! [[navaid]]
+//! id = "SBY"
+//! kind = "vor-dme"
+//! lat_deg = 38.345
+//! lon_deg = -75.511
+//! bearing_bias_deg = 0.5    # optional (or four, by quadrant NE, SE, SW, NW); absent: drawn
+//! range_bias_nm = 0.02      # optional; absent: drawn
+//! [[fix]]
+//! id = "SBY"
+//! navaid = "SBY"            # the fix is at the station (lat_deg, lon_deg may be left out)
 //! [[fix]]
 //! id = "ALPHA"
 //! lat_deg = 40.2
@@ -37,6 +47,10 @@
 //! ias_kt = 250.0            # or mach = 0.78
 //! heading_deg = 90.0
 //! weight_lb = 140000.0      # default: the type's reference mass
+//! navigation = "gps"        # "perfect" (default), "gps" or "vor-dme"
+//! fte = "fms"               # "none" (default), "fms" or "piloted"
+//! vor_bias_deg = 1.0        # with navigation = "vor-dme": the receiver's biases (drawn when
+//! dme_bias_nm = 0.1         # absent)
 //! [[command]]
 //! at_s = 30.0
 //! id = "AAL1"
@@ -64,12 +78,16 @@ use volant_env::atmosphere::StandardDay;
 use volant_env::{Atmosphere, LayeredWind, Wind, WindLayer};
 use volant_math::diagnostics::chain;
 use volant_math::units::{
-    KG_PER_LB, M_PER_FT, M_S_PER_FT_MIN, M_S_PER_KT, RAD_PER_DEG, wrap_two_pi,
+    KG_PER_LB, M_PER_FT, M_PER_NMI, M_S_PER_FT_MIN, M_S_PER_KT, RAD_PER_DEG, wrap_two_pi,
 };
+use volant_sim::random::{normal, stream};
 use volant_sim::{Cell, Drive, OutputError, RowSink};
 use volant_traffic::fleet::{Command, Fleet, FleetError};
 use volant_traffic::guidance::{Airspace, AirspaceError, CaptureMethod, MAX_FIXES};
 use volant_traffic::map::TrafficMap;
+use volant_traffic::navigation::fte::FteKind;
+use volant_traffic::navigation::vor::GroundBias;
+use volant_traffic::navigation::{Equipment, NavigationKind};
 use volant_traffic::pilot::MIN_CLEARED_ALTITUDE_M;
 use volant_traffic::{AircraftState, AircraftType, Corrections, TurnDirection};
 
@@ -96,6 +114,8 @@ struct TrafficFile {
     simulation: SimulationSpec,
     #[serde(default, rename = "wind")]
     winds: Vec<WindSpec>,
+    #[serde(default, rename = "navaid")]
+    navaids: Vec<NavaidSpec>,
     #[serde(default, rename = "fix")]
     fixes: Vec<FixSpec>,
     #[serde(default, rename = "route")]
@@ -145,14 +165,38 @@ struct AircraftSpec {
     weight_lb: Option<f64>,
     route: Option<String>,
     capture: Option<String>,
+    navigation: Option<String>,
+    fte: Option<String>,
+    vor_bias_deg: Option<f64>,
+    dme_bias_nm: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FixSpec {
     id: String,
+    lat_deg: Option<f64>,
+    lon_deg: Option<f64>,
+    navaid: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NavaidSpec {
+    id: String,
+    kind: String,
     lat_deg: f64,
     lon_deg: f64,
+    bearing_bias_deg: Option<BearingBias>,
+    range_bias_nm: Option<f64>,
+}
+
+/// One bearing bias, or one per quadrant (north-east, south-east, south-west, north-west).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum BearingBias {
+    One(f64),
+    Quadrants(Vec<f64>),
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -193,7 +237,7 @@ pub struct Traffic {
     pub duration_s: f64,
     /// Steps between output rows.
     pub record_every: u64,
-    /// The `seed` key (nothing in the model is random yet).
+    /// The `seed` key: every random draw of the run follows from it.
     pub seed: u64,
     /// The `control_laws` key: `"volant"` (all corrections) or `"seed"` (the longitudinal
     /// law as printed), flown by every type.
@@ -317,7 +361,8 @@ impl Traffic {
 
         let mut fleet = Fleet::new(step_s, wind)
             .map_err(|e| check.invalid("simulation.step_s", step_s, chain(&e)))?;
-        fleet.set_airspace(airspace(f, check)?);
+        fleet.set_airspace(airspace(f, check, sim.seed)?);
+        fleet.set_seed(sim.seed);
         let mut type_index_of: HashMap<String, usize> = HashMap::new();
         for (i, a) in f.aircraft.iter().enumerate() {
             let field = |k: &str| format!("aircraft[{i}].{k}");
@@ -431,10 +476,57 @@ impl Traffic {
                         format!("the aircraft cannot start there: {why}"),
                     )
                 })?;
+            let navigation = named(
+                check,
+                &field("navigation"),
+                a.navigation.as_deref(),
+                &NavigationKind::NAMED,
+            )?;
+            let fte = named(check, &field("fte"), a.fte.as_deref(), &FteKind::NAMED)?;
+            let vor_bias_rad = a
+                .vor_bias_deg
+                .map(|b| check.range(&field("vor_bias_deg"), b, -10.0, 10.0))
+                .transpose()?
+                .map(|b| b * RAD_PER_DEG);
+            let dme_bias_m = a
+                .dme_bias_nm
+                .map(|b| check.range(&field("dme_bias_nm"), b, -5.0, 5.0))
+                .transpose()?
+                .map(|b| b * M_PER_NMI);
+            if navigation != NavigationKind::VorDme {
+                for (k, given) in [
+                    ("vor_bias_deg", a.vor_bias_deg),
+                    ("dme_bias_nm", a.dme_bias_nm),
+                ] {
+                    if let Some(v) = given {
+                        return Err(check.invalid(
+                            &field(k),
+                            v,
+                            "a receiver bias needs navigation = \"vor-dme\"",
+                        ));
+                    }
+                }
+            }
+            let equipment = Equipment {
+                navigation,
+                fte,
+                vor_bias_rad,
+                dme_bias_m,
+            };
+            if equipment != Equipment::default() {
+                fleet
+                    .equip(index, &equipment)
+                    .map_err(|e| check.invalid(&field("id"), format!("\"{}\"", a.id), chain(&e)))?;
+            }
             match (&a.route, &a.capture) {
                 (Some(name), capture) => {
                     let route = route_named(&fleet, check, &field("route"), name)?;
-                    let method = capture_named(check, &field("capture"), capture.as_deref())?;
+                    let method = named(
+                        check,
+                        &field("capture"),
+                        capture.as_deref(),
+                        &CaptureMethod::NAMED,
+                    )?;
                     fleet.start_on_route(index, route, method).map_err(|e| {
                         check.invalid(&field("route"), format!("\"{name}\""), chain(&e))
                     })?;
@@ -503,7 +595,12 @@ impl Traffic {
             let route = match (&c.route, &c.capture) {
                 (Some(name), capture) => Some((
                     route_named(&fleet, check, &field("route"), name)?,
-                    capture_named(check, &field("capture"), capture.as_deref())?,
+                    named(
+                        check,
+                        &field("capture"),
+                        capture.as_deref(),
+                        &CaptureMethod::NAMED,
+                    )?,
                 )),
                 (None, Some(cap)) => {
                     return Err(check.invalid(
@@ -559,17 +656,144 @@ impl Traffic {
 }
 
 /// The fixes and routes of the file.
-fn airspace(f: &TrafficFile, check: Checker<'_>) -> Result<Airspace, ScenarioError> {
+/// The entry of `table` named `name` (the default when absent), or an error for `field`
+/// listing the names.
+fn named<T: Copy + Default>(
+    check: Checker<'_>,
+    field: &str,
+    name: Option<&str>,
+    table: &[(&'static str, T)],
+) -> Result<T, ScenarioError> {
+    let Some(name) = name else {
+        return Ok(T::default());
+    };
+    table
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let names: Vec<String> = table.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            let (last, rest) = names.split_last().expect("a table of names");
+            check.invalid(
+                field,
+                format!("\"{name}\""),
+                format!("expected {} or {last}", rest.join(", ")),
+            )
+        })
+}
+
+/// The VOR/DME stations, with their ground biases as given or drawn (section 9.1.1: the
+/// AC 90-45A ground sigmas) from the stream of `seed` and the station's id.
+fn navaids(
+    f: &TrafficFile,
+    check: Checker<'_>,
+    seed: u64,
+    a: &mut Airspace,
+) -> Result<(), ScenarioError> {
+    for (i, n) in f.navaids.iter().enumerate() {
+        let field = |k: &str| format!("navaid[{i}].{k}");
+        if !valid_id(&n.id) {
+            return Err(check.invalid(&field("id"), format!("\"{}\"", n.id), ID_RULE));
+        }
+        if n.kind != "vor-dme" {
+            return Err(check.invalid(
+                &field("kind"),
+                format!("\"{}\"", n.kind),
+                "expected \"vor-dme\"",
+            ));
+        }
+        let lat = check.range(&field("lat_deg"), n.lat_deg, -89.0, 89.0)?;
+        let lon = check.range(&field("lon_deg"), n.lon_deg, -180.0, 180.0)?;
+        let mut rng = stream(seed, &n.id, "vor-dme-ground");
+        let drawn = GroundBias::drawn(normal(&mut rng), normal(&mut rng));
+        let bearing_rad = match &n.bearing_bias_deg {
+            None => drawn.bearing_rad,
+            Some(BearingBias::One(b)) => {
+                [check.range(&field("bearing_bias_deg"), *b, -10.0, 10.0)? * RAD_PER_DEG; 4]
+            }
+            Some(BearingBias::Quadrants(q)) => {
+                if q.len() != 4 {
+                    return Err(check.invalid(
+                        &field("bearing_bias_deg"),
+                        format!("{q:?}"),
+                        "expected one bias, or four (north-east, south-east, south-west, north-west)",
+                    ));
+                }
+                let mut out = [0.0; 4];
+                for (o, b) in out.iter_mut().zip(q) {
+                    *o = check.range(&field("bearing_bias_deg"), *b, -10.0, 10.0)? * RAD_PER_DEG;
+                }
+                out
+            }
+        };
+        let range_m = match n.range_bias_nm {
+            None => drawn.range_m,
+            Some(r) => check.range(&field("range_bias_nm"), r, -5.0, 5.0)? * M_PER_NMI,
+        };
+        a.add_navaid(
+            &n.id,
+            lat,
+            lon,
+            GroundBias {
+                bearing_rad,
+                range_m,
+            },
+        )
+        .map_err(|e| check.invalid(&field("id"), format!("\"{}\"", n.id), e.to_string()))?;
+    }
+    Ok(())
+}
+
+fn airspace(f: &TrafficFile, check: Checker<'_>, seed: u64) -> Result<Airspace, ScenarioError> {
     let mut a = Airspace::default();
+    navaids(f, check, seed, &mut a)?;
     for (i, x) in f.fixes.iter().enumerate() {
         let field = |k: &str| format!("fix[{i}].{k}");
         if !valid_id(&x.id) {
             return Err(check.invalid(&field("id"), format!("\"{}\"", x.id), ID_RULE));
         }
-        let lat = check.range(&field("lat_deg"), x.lat_deg, -89.0, 89.0)?;
-        let lon = check.range(&field("lon_deg"), x.lon_deg, -180.0, 180.0)?;
-        a.add_fix(&x.id, lat, lon)
+        let navaid = match &x.navaid {
+            None => None,
+            Some(name) => Some(a.navaid(name).ok_or_else(|| {
+                check.invalid(
+                    &field("navaid"),
+                    format!("\"{name}\""),
+                    known(
+                        "a [[navaid]] id",
+                        a.navaids().iter().map(|n| n.name.as_str()),
+                    ),
+                )
+            })?),
+        };
+        let (lat, lon) = match (x.lat_deg, x.lon_deg, navaid) {
+            (Some(lat), Some(lon), _) => (
+                check.range(&field("lat_deg"), lat, -89.0, 89.0)?,
+                check.range(&field("lon_deg"), lon, -180.0, 180.0)?,
+            ),
+            (None, None, Some(n)) => {
+                let p = &a.navaids()[n].point;
+                (p.lat.to_degrees(), p.lon.to_degrees())
+            }
+            (lat, _, _) => {
+                return Err(check.invalid(
+                    &field(if lat.is_none() { "lat_deg" } else { "lon_deg" }),
+                    "missing",
+                    "expected lat_deg and lon_deg (or neither, with navaid)",
+                ));
+            }
+        };
+        let k = a
+            .add_fix(&x.id, lat, lon)
             .map_err(|e| check.invalid(&field("id"), format!("\"{}\"", x.id), e.to_string()))?;
+        if let Some(n) = navaid {
+            a.set_fix_navaid(k, n).map_err(|e| {
+                check.invalid(
+                    &field("navaid"),
+                    format!("\"{}\"", x.navaid.as_deref().unwrap_or("")),
+                    e.to_string(),
+                )
+            })?;
+        }
     }
     for (i, r) in f.routes.iter().enumerate() {
         let field = |k: &str| format!("route[{i}].{k}");
@@ -615,28 +839,6 @@ fn route_named(
             ),
         )
     })
-}
-
-/// The capture method `name` (automatic when absent), or an error for `field`.
-fn capture_named(
-    check: Checker<'_>,
-    field: &str,
-    name: Option<&str>,
-) -> Result<CaptureMethod, ScenarioError> {
-    let Some(name) = name else {
-        return Ok(CaptureMethod::Automatic);
-    };
-    CaptureMethod::NAMED
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, m)| *m)
-        .ok_or_else(|| {
-            check.invalid(
-                field,
-                format!("\"{name}\""),
-                "expected \"automatic\", \"vectored\" or \"initial-fix\"",
-            )
-        })
 }
 
 /// "expected <what>: a, b, c" with at most ten names.

@@ -20,7 +20,10 @@
 //! damping term: `tau_psi x'' + (1 + c) x' + ... = 0`. With
 //! `c = 2 sqrt(pi tan(phi_nom) / (2 k_psi)) - 1` (0.905 at 30 deg) the loop is critically
 //! damped. The steady state is unchanged (`x = 0` there), so the FTE offset of eq 8.6 is
-//! flown as before.
+//! flown as before; with a flight technical error the term damps the track's angle from
+//! the one at which the offset moves (its rate over the speed), not from the segment, so
+//! that the wander is followed as closely as the seed's law follows it (damping the track
+//! angle itself held a piloted FTE at 300 kt to 78 % of its sigma).
 
 use crate::lateral::K_PSI;
 use std::f64::consts::PI;

@@ -32,6 +32,7 @@ pub mod geometry;
 
 use crate::corrections::route_damping::damping_term;
 use crate::lateral::{TurnDirection, shortest_error};
+use crate::navigation::vor::{GroundBias, Navaid};
 use geometry::{
     Ne, REVERSAL_RAD, angle_between, bearing, capture_segment, distance_to_go,
     dynamic_fix_offset_m, heading_intercepts, intercept_angle, lateral_distance, merge_distance_m,
@@ -85,6 +86,21 @@ pub enum AirspaceError {
     /// A route of more than [`MAX_FIXES`] fixes.
     #[error("route \"{0}\" has more than {MAX_FIXES} fixes")]
     TooManyFixes(String),
+    /// A station name is used twice.
+    #[error("VOR/DME \"{0}\" is already defined")]
+    DuplicateNavaid(String),
+    /// A fix marked as a station is not where the station is.
+    #[error(
+        "fix \"{fix}\" is {distance_m:.0} m from VOR/DME \"{navaid}\": expected it at the station"
+    )]
+    NotAtNavaid {
+        /// The fix.
+        fix: String,
+        /// The station.
+        navaid: String,
+        /// How far apart they are, m.
+        distance_m: f64,
+    },
     /// Two consecutive fixes of a route at the same place.
     #[error("route \"{route}\": fixes \"{first}\" and \"{second}\" are at the same place")]
     SamePlace {
@@ -106,7 +122,10 @@ pub struct Fix {
     pub name: String,
     /// Where it is (height 0).
     pub position: Geodetic,
-    point: RhumbPoint,
+    /// The VOR/DME station at it (an index into the airspace's navaids), or none (an
+    /// intersection; section 9.1.2).
+    pub navaid: Option<usize>,
+    pub(crate) point: RhumbPoint,
 }
 
 /// A route: fixes in order, and the rhumb-line segments between them.
@@ -153,8 +172,10 @@ impl Route {
 pub struct Airspace {
     fixes: Vec<Fix>,
     routes: Vec<Route>,
+    navaids: Vec<Navaid>,
     fix_index: HashMap<String, usize>,
     route_index: HashMap<String, usize>,
+    navaid_index: HashMap<String, usize>,
 }
 
 impl Airspace {
@@ -183,10 +204,61 @@ impl Airspace {
         self.fixes.push(Fix {
             name: name.into(),
             position,
+            navaid: None,
             point: WGS84.rhumb_point(&position),
         });
         self.fix_index.insert(name.into(), self.fixes.len() - 1);
         Ok(self.fixes.len() - 1)
+    }
+
+    /// Adds VOR/DME station `name` at `lat_deg`, `lon_deg` with ground biases `bias`;
+    /// returns its index.
+    pub fn add_navaid(
+        &mut self,
+        name: &str,
+        lat_deg: f64,
+        lon_deg: f64,
+        bias: GroundBias,
+    ) -> Result<usize, AirspaceError> {
+        if self.navaid_index.contains_key(name) {
+            return Err(AirspaceError::DuplicateNavaid(name.into()));
+        }
+        if !(lat_deg.is_finite()
+            && lat_deg.abs() <= 89.0
+            && lon_deg.is_finite()
+            && lon_deg.abs() <= 180.0)
+        {
+            return Err(AirspaceError::BadPosition {
+                name: name.into(),
+                lat_deg,
+                lon_deg,
+            });
+        }
+        let position = Geodetic::from_degrees(lat_deg, lon_deg, 0.0);
+        self.navaids.push(Navaid {
+            name: name.into(),
+            point: WGS84.rhumb_point(&position),
+            bias,
+        });
+        self.navaid_index
+            .insert(name.into(), self.navaids.len() - 1);
+        Ok(self.navaids.len() - 1)
+    }
+
+    /// Marks fix `fix` as the VOR/DME station `navaid` (indices); the fix must be at the
+    /// station, within [`SAME_PLACE_M`].
+    pub fn set_fix_navaid(&mut self, fix: usize, navaid: usize) -> Result<(), AirspaceError> {
+        let (f, n) = (&self.fixes[fix], &self.navaids[navaid]);
+        let d = norm(f.point.vector_to(&n.point, &WGS84));
+        if d > SAME_PLACE_M {
+            return Err(AirspaceError::NotAtNavaid {
+                fix: f.name.clone(),
+                navaid: n.name.clone(),
+                distance_m: d,
+            });
+        }
+        self.fixes[fix].navaid = Some(navaid);
+        Ok(())
     }
 
     /// Adds route `name` through the fixes `fixes` (names); returns its index.
@@ -256,6 +328,16 @@ impl Airspace {
     /// The routes.
     pub fn routes(&self) -> &[Route] {
         &self.routes
+    }
+
+    /// The VOR/DME stations.
+    pub fn navaids(&self) -> &[Navaid] {
+        &self.navaids
+    }
+
+    /// Index of VOR/DME station `name`.
+    pub fn navaid(&self, name: &str) -> Option<usize> {
+        self.navaid_index.get(name).copied()
     }
 
     /// Index of fix `name`.
@@ -366,8 +448,13 @@ pub struct Situation {
     pub track_rad: f64,
     /// Turn radius at the nominal bank (eq 8.19), m.
     pub turn_radius_m: f64,
-    /// Lateral flight-technical-error offset (eq 8.6), m.
+    /// Lateral flight-technical-error offset (eq 8.6's `delta_FTE`), m.
     pub fte_m: f64,
+    /// The track angle from the segment at which the flight technical error's offset
+    /// moves (its rate over the speed), rad: the route-damping correction damps the
+    /// departure from it, so that it follows the offset as the seed's law does (0 without
+    /// FTE).
+    pub fte_track_rad: f64,
 }
 
 /// Something the guidance did that a log should show.
@@ -852,7 +939,7 @@ impl Guidance {
             lateral_distance(lead, direction),
             now.fte_m,
             now.turn_radius_m,
-            damping_term(self.damping, now.track_rad, bearing),
+            damping_term(self.damping, now.track_rad - now.fte_track_rad, bearing),
         );
         Steer::fly(wind_corrected_heading(
             bearing - dpsi,
@@ -965,6 +1052,7 @@ mod tests {
             track_rad: heading_deg * RAD_PER_DEG,
             turn_radius_m: radius_nm * M_PER_NMI,
             fte_m: 0.0,
+            fte_track_rad: 0.0,
         }
     }
 
