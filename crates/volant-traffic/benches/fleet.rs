@@ -6,7 +6,9 @@
 //! `routes` puts each on its own route of six fixes (60 nm legs, 30 deg turns), half of
 //! them starting on the first segment and half 5 nm beside it, captured automatically, so
 //! that the window holds route following and captures in progress. Their ratio is what the
-//! lateral guidance costs per aircraft-step. Each iteration advances a fresh copy of the
+//! lateral guidance costs per aircraft-step. `routes_gps_fms` is `routes` with every
+//! aircraft on GPS with an FMS flight technical error (chapters 9 and 11): against
+//! `routes`, what the navigation errors cost. Each iteration advances a fresh copy of the
 //! fleet as it was at 60 s, so every sample measures the same flight.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -16,6 +18,8 @@ use volant_math::units::{M_PER_FT, M_PER_NMI, RAD_PER_DEG};
 use volant_sim::Simulation;
 use volant_traffic::fleet::{Command, Fleet};
 use volant_traffic::guidance::{Airspace, CaptureMethod};
+use volant_traffic::navigation::fte::FteKind;
+use volant_traffic::navigation::{Equipment, NavigationKind};
 use volant_traffic::{AircraftState, AircraftType, Corrections, TurnDirection};
 
 const AIRCRAFT: usize = 10_000;
@@ -38,8 +42,9 @@ fn start(f: &Fleet, ty: usize, i: usize) -> (AircraftState, f64) {
     (state, fl)
 }
 
-/// The fleet, on headings or on routes, flown to [`SETTLE_S`].
-fn fleet(routes: bool) -> Fleet {
+/// The fleet, on headings or on routes (and with GPS and FMS FTE, `equipped`), flown to
+/// [`SETTLE_S`].
+fn fleet(routes: bool, equipped: bool) -> Fleet {
     let mut f = Fleet::new(0.5, Wind::Calm).unwrap();
     let types = ["a320", "b777"].map(|t| {
         f.add_type(t, AircraftType::builtin(t).unwrap(), Corrections::VOLANT)
@@ -99,6 +104,14 @@ fn fleet(routes: bool) -> Fleet {
         if routes {
             f.start_on_route(a, i, CaptureMethod::Automatic).unwrap();
         }
+        if equipped {
+            let e = Equipment {
+                navigation: NavigationKind::Gps,
+                fte: FteKind::Fms,
+                ..Default::default()
+            };
+            f.equip(a, &e).unwrap();
+        }
     }
     f.advance(SETTLE_S).unwrap();
     f
@@ -107,8 +120,12 @@ fn fleet(routes: bool) -> Fleet {
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("fleet_10000");
     group.sample_size(20);
-    for (name, routes) in [("headings", false), ("routes", true)] {
-        let f = fleet(routes);
+    for (name, routes, equipped) in [
+        ("headings", false, false),
+        ("routes", true, false),
+        ("routes_gps_fms", true, true),
+    ] {
+        let f = fleet(routes, equipped);
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
