@@ -167,6 +167,20 @@ impl Route {
     }
 }
 
+/// The ground position of fix or station `name`, or why it is not one.
+fn position(name: &str, lat_deg: f64, lon_deg: f64) -> Result<Geodetic, AirspaceError> {
+    if lat_deg.is_finite() && lat_deg.abs() <= 89.0 && lon_deg.is_finite() && lon_deg.abs() <= 180.0
+    {
+        Ok(Geodetic::from_degrees(lat_deg, lon_deg, 0.0))
+    } else {
+        Err(AirspaceError::BadPosition {
+            name: name.into(),
+            lat_deg,
+            lon_deg,
+        })
+    }
+}
+
 /// The fixes and routes a fleet shares.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Airspace {
@@ -189,18 +203,7 @@ impl Airspace {
         if self.fix_index.contains_key(name) {
             return Err(AirspaceError::DuplicateFix(name.into()));
         }
-        if !(lat_deg.is_finite()
-            && lat_deg.abs() <= 89.0
-            && lon_deg.is_finite()
-            && lon_deg.abs() <= 180.0)
-        {
-            return Err(AirspaceError::BadPosition {
-                name: name.into(),
-                lat_deg,
-                lon_deg,
-            });
-        }
-        let position = Geodetic::from_degrees(lat_deg, lon_deg, 0.0);
+        let position = position(name, lat_deg, lon_deg)?;
         self.fixes.push(Fix {
             name: name.into(),
             position,
@@ -223,18 +226,7 @@ impl Airspace {
         if self.navaid_index.contains_key(name) {
             return Err(AirspaceError::DuplicateNavaid(name.into()));
         }
-        if !(lat_deg.is_finite()
-            && lat_deg.abs() <= 89.0
-            && lon_deg.is_finite()
-            && lon_deg.abs() <= 180.0)
-        {
-            return Err(AirspaceError::BadPosition {
-                name: name.into(),
-                lat_deg,
-                lon_deg,
-            });
-        }
-        let position = Geodetic::from_degrees(lat_deg, lon_deg, 0.0);
+        let position = position(name, lat_deg, lon_deg)?;
         self.navaids.push(Navaid {
             name: name.into(),
             point: WGS84.rhumb_point(&position),
