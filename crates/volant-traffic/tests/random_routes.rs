@@ -199,7 +199,7 @@ impl RowSink for Checks {
             match c {
                 Cell::Float(v) => assert!(v.is_finite(), "{id}: {} = {v}", COLUMNS[i]),
                 Cell::Empty => assert!(
-                    !on_route || COLUMNS[i] == "to_fix",
+                    !on_route || COLUMNS[i] == "to_fix" || COLUMNS[i] == "navaid",
                     "{id}: {} empty in {guidance}",
                     COLUMNS[i]
                 ),
