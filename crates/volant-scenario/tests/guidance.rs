@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{Row, assert_errors, run, tmp, with_seed_laws};
+use common::{Row, assert_errors, guidance_log, run, tmp, with_seed_laws};
 use volant_math::units::{M_PER_NMI, M_S_PER_KT, STANDARD_GRAVITY_M_S2, wrap_pi};
 use volant_math::{Geodetic, WGS84};
 
@@ -49,18 +49,8 @@ fn fly(name: &'static str, laws: Laws) -> Case {
         Laws::Seed => run(&with_seed_laws(name, dir.path()), &dir.path().join("out")),
     };
     assert_eq!(r.tracks.len(), 1, "{name}");
+    let log = guidance_log(&r);
     let rows = r.tracks.into_values().next().unwrap();
-    let log = r.summary["guidance"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| {
-            (
-                e["time_s"].as_f64().unwrap(),
-                e["message"].as_str().unwrap().to_string(),
-            )
-        })
-        .collect();
     assert!(
         r.summary["stopped"].as_array().unwrap().is_empty(),
         "{name}"

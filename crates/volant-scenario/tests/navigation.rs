@@ -4,10 +4,9 @@
 //! logs checked in numbers, and a run is checked to be the same at one and two threads
 //! and to change, with the same statistics, with the seed.
 
-#[allow(dead_code)] // the shared helpers; this file uses some
 mod common;
 
-use common::{Row, Run, assert_errors, run, tmp};
+use common::{Row, Run, assert_errors, guidance_log, run, tmp};
 use volant_math::units::M_PER_NMI;
 use volant_math::{Geodetic, WGS84};
 
@@ -127,21 +126,6 @@ fn gps_v_v_22() {
     assert!(xt < 0.05, "{xt}");
 }
 
-/// The guidance log of a one-aircraft case, with times.
-fn log(r: &Run) -> Vec<(f64, String)> {
-    r.summary["guidance"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| {
-            (
-                e["time_s"].as_f64().unwrap(),
-                e["message"].as_str().unwrap().into(),
-            )
-        })
-        .collect()
-}
-
 fn one(r: &Run) -> &[Row] {
     assert_eq!(r.tracks.len(), 1);
     r.tracks.values().next().unwrap()
@@ -155,7 +139,7 @@ fn vor_dme_segment_v_v_23() {
     let dir = tmp();
     let r = run("traffic/vv23-vor-dme-segment", dir.path());
     let rows = one(&r);
-    let log = log(&r);
+    let log = guidance_log(&r);
     let switch = log
         .iter()
         .find(|(_, m)| m == "navigating on VOR/DME VS")

@@ -31,7 +31,7 @@ use crate::integrate::{Integrator, StepError};
 use crate::lateral::TurnDirection;
 use crate::longitudinal::SpeedTarget;
 use crate::longitudinal_design::DesignError;
-use crate::navigation::{Equipment, Models, Navigation, NavigationKind};
+use crate::navigation::{Equipment, Models, Navigation};
 use crate::pilot::{Clearance, CommandError, ControlLaws, FlightControl};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -694,12 +694,18 @@ impl Flying {
         self.take_commands(t, airspace, wind, to as f64 * dt, dt);
     }
 
-    /// What the guidance needs to know of the aircraft, in the wind `wind_ne_m_s`.
+    /// What the guidance needs to know of the aircraft, in the wind `wind_ne_m_s`, where it
+    /// believes it is (`position`).
     ///
     /// The ground track is the heading plus the drift angle, `atan2` of the wind's
     /// components across and along the heading (over the horizontal airspeed): exactly
     /// the heading in still air, where the trigonometry is skipped.
-    fn situation_in(&self, t: &FleetType, wind_ne_m_s: [f64; 2]) -> Situation {
+    fn situation_in(
+        &self,
+        t: &FleetType,
+        wind_ne_m_s: [f64; 2],
+        position: volant_math::RhumbPoint,
+    ) -> Situation {
         let s = &self.state;
         let drift = if wind_ne_m_s == [0.0, 0.0] {
             0.0
@@ -709,7 +715,7 @@ impl Flying {
             (we * ch - wn * sh).atan2(s.tas_m_s * s.gamma_rad.cos() + wn * ch + we * sh)
         };
         Situation {
-            position: volant_math::WGS84.rhumb_point(&s.position()),
+            position,
             heading_rad: s.heading_rad,
             track_rad: s.heading_rad + drift,
             turn_radius_m: s.tas_m_s * s.tas_m_s * t.radius_per_v2,
@@ -718,9 +724,11 @@ impl Flying {
         }
     }
 
-    /// As [`Self::situation_in`], in the fleet's wind at the aircraft.
+    /// As [`Self::situation_in`], in the fleet's wind at the aircraft's true position (a
+    /// command's capture is planned from it).
     fn situation(&self, t: &FleetType, wind: &Wind) -> Situation {
-        self.situation_in(t, wind.horizontal(self.state.altitude_m).0)
+        let position = volant_math::WGS84.rhumb_point(&self.state.position());
+        self.situation_in(t, wind.horizontal(self.state.altitude_m).0, position)
     }
 
     /// One step of navigation and the lateral guidance: the navigation errors advance,
@@ -734,29 +742,29 @@ impl Flying {
         wind_ne_m_s: [f64; 2],
         time: f64,
     ) {
-        let mut now = self.situation_in(t, wind_ne_m_s);
-        let log = &mut self.log;
-        if !self.navigation.is_perfect() {
-            let [offset, rate] = self.navigation.advance(
+        let position = self.state.position();
+        let (believed, [offset, rate]) = if self.navigation.is_perfect() {
+            (volant_math::WGS84.rhumb_point(&position), [0.0, 0.0])
+        } else {
+            let log = &mut self.log;
+            self.navigation.step(
                 models,
                 airspace,
-                &now.position,
+                &position,
                 self.guidance.mode(),
                 &mut |e| log.push((time, LogKind::Guidance, e.describe(airspace))),
-            );
-            if self.navigation.kind() != NavigationKind::Perfect {
-                let b = self
-                    .navigation
-                    .believed(airspace, &self.state.position(), &now.position);
-                now.position = volant_math::WGS84.rhumb_point(&b.position);
-            }
-            // Eq 8.6's delta_FTE is the negative of the offset flown (crate::navigation::fte).
-            now.fte_m = -offset;
+            )
+        };
+        let mut now = self.situation_in(t, wind_ne_m_s, believed);
+        // Eq 8.6's delta_FTE is the negative of the offset flown (crate::navigation::fte).
+        now.fte_m = -offset;
+        if rate != 0.0 {
             now.fte_track_rad = (rate / self.state.tas_m_s).clamp(-1.0, 1.0).asin();
         }
         if matches!(self.guidance.mode(), Mode::Heading) {
             return;
         }
+        let log = &mut self.log;
         let steer = self.guidance.step(airspace, &now, &mut |e| {
             log.push((time, LogKind::Guidance, e.describe(airspace)));
         });

@@ -1,4 +1,6 @@
 //! Running a traffic scenario and reading back its `tracks.csv` and `summary.json`.
+//! Each test binary that includes this module uses some of its helpers.
+#![allow(dead_code)]
 
 use std::collections::BTreeMap;
 use std::ops::Index;
@@ -79,6 +81,21 @@ pub fn run(name: &str, dir: &Path) -> Run {
     let summary =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     Run { tracks, summary }
+}
+
+/// The run's guidance log (summary.json's `guidance`): time and message of each entry.
+pub fn guidance_log(r: &Run) -> Vec<(f64, String)> {
+    r.summary["guidance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["time_s"].as_f64().unwrap(),
+                e["message"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
 }
 
 /// A fresh temporary directory.

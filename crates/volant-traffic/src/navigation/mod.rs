@@ -25,7 +25,7 @@ pub mod fte;
 pub mod gps;
 pub mod vor;
 
-use crate::guidance::geometry::Ne;
+use crate::guidance::geometry::{Ne, norm};
 use crate::guidance::{Airspace, Mode};
 use fte::{FteKind, FteModels};
 use gps::GpsModel;
@@ -274,26 +274,45 @@ impl Navigation {
     /// guidance is in `mode`: the GPS error advances (eq 9.26); a VOR/DME receiver chooses
     /// its station for the segment flown (section 9.1.2: again at every segment switch,
     /// and between two stations the nearer at every step); the FTE advances while the
-    /// guidance follows a route (section 11.1). Returns the FTE offset to steer to, m
-    /// (positive right), and its rate, m/s (both 0 when not route following).
-    pub fn advance(
+    /// guidance follows a route (section 11.1). Returns the believed position, prepared for
+    /// rhumb lines (the true one's is computed only where a station is measured from or the
+    /// true position is flown), and the FTE offset to steer to, m (positive right), and
+    /// its rate, m/s (both 0 when not route following).
+    pub fn step(
         &mut self,
         models: &Models,
         airspace: &Airspace,
-        position: &RhumbPoint,
+        position: &Geodetic,
         mode: &Mode,
         log: &mut dyn FnMut(NavEvent),
-    ) -> [f64; 2] {
-        match &mut self.sensor {
-            Sensor::Perfect => {}
+    ) -> (RhumbPoint, [f64; 2]) {
+        let point = match &mut self.sensor {
             Sensor::Gps { rng, axes } => {
                 let w = gps_draws(rng);
                 for ((x, m), (w1, w2)) in axes.iter_mut().zip(&models.gps.axes).zip(w) {
                     *x = m.step(*x, w1, w2);
                 }
+                WGS84.rhumb_point(&displaced(position, [axes[0][0], axes[1][0]]))
             }
-            Sensor::VorDme(r) => r.choose(airspace, position, mode, log),
-        }
+            Sensor::Perfect => WGS84.rhumb_point(position),
+            Sensor::VorDme(r) => {
+                let truth = WGS84.rhumb_point(position);
+                r.choose(airspace, &truth, mode, log);
+                match self.believed(airspace, position, &truth) {
+                    Believed {
+                        position: b,
+                        navaid: Some(_),
+                    } => WGS84.rhumb_point(&b),
+                    _ => truth,
+                }
+            }
+        };
+        (point, self.wander(models, mode))
+    }
+
+    /// The FTE's step (section 11.1): its offset and rate, or zeros when the guidance in
+    /// `mode` is not following a route.
+    fn wander(&mut self, models: &Models, mode: &Mode) -> [f64; 2] {
         self.following = matches!(mode, Mode::Route { .. });
         match &mut self.fte {
             Some(w) if self.following => {
@@ -378,8 +397,7 @@ impl VorReceiver {
                     Served::By(s) => Some(s),
                     Served::Nearer(a, b) => {
                         let d = |s: usize| {
-                            let v: Ne = airspace.navaids()[s].point.vector_to(position, &WGS84);
-                            v[0] * v[0] + v[1] * v[1]
+                            norm(airspace.navaids()[s].point.vector_to(position, &WGS84))
                         };
                         Some(if d(b) < d(a) { b } else { a })
                     }
@@ -438,8 +456,14 @@ fn serving(airspace: &Airspace, route: usize, segment: usize, previous: Option<u
 /// parallel radii at `g` (eqs 9.17-9.21 with the ellipsoid's radii for the seed's sphere;
 /// the errors are tens of metres to a few miles, where the difference is below a metre).
 pub fn displaced(g: &Geodetic, offset: Ne) -> Geodetic {
-    let m = WGS84.meridian_radius(g.lat);
-    let p = WGS84.prime_vertical_radius(g.lat) * g.lat.cos();
+    // N = a / w and M = N (1 - e^2) / w^2 with w = sqrt(1 - e^2 sin^2 lat): one sine and
+    // cosine for both radii (a GPS aircraft takes this at every step).
+    let (s, c) = volant_math::trig::sin_cos_within_half_turn(g.lat);
+    let e2 = WGS84.e2();
+    let w2 = 1.0 - e2 * s * s;
+    let n = WGS84.a / w2.sqrt();
+    let m = n * (1.0 - e2) / w2;
+    let p = n * c;
     Geodetic::new(
         g.lat + offset[0] / m,
         volant_math::units::wrap_pi(g.lon + offset[1] / p),

@@ -14,7 +14,7 @@
 //! linearised eq 9.15 ([`position_error_linear`]) is kept for comparison (it differs by
 //! 2 % of the error at a 1.5 deg bias).
 
-use crate::guidance::geometry::Ne;
+use crate::guidance::geometry::{Ne, angle_between, norm};
 use volant_math::RhumbPoint;
 use volant_math::units::{M_PER_NMI, RAD_PER_DEG};
 
@@ -134,7 +134,7 @@ impl AirborneBias {
 /// bearing `B`), the range error `d_range_m` and the bearing error `d_bearing_rad`:
 /// `(rho + d_rho) [cos(B + dB), sin(B + dB)] - rho [cos B, sin B]`. Zero at the station.
 pub fn position_error(from_station: Ne, d_range_m: f64, d_bearing_rad: f64) -> Ne {
-    let rho = (from_station[0] * from_station[0] + from_station[1] * from_station[1]).sqrt();
+    let rho = norm(from_station);
     if rho < 1e-6 {
         return [0.0, 0.0];
     }
@@ -165,7 +165,7 @@ pub fn position_error_linear(
 /// The error of the position an aircraft with receiver biases `airborne` measures from
 /// station `navaid`, north and east, m, given its true vector `from_station` from it.
 pub fn measured_error(navaid: &Navaid, airborne: &AirborneBias, from_station: Ne) -> Ne {
-    let rho = (from_station[0] * from_station[0] + from_station[1] * from_station[1]).sqrt();
+    let rho = norm(from_station);
     let d_range = navaid.bias.range_m + airborne.range_m(rho);
     let d_bearing = navaid.bias.bearing_for(from_station) + airborne.bearing_rad;
     position_error(from_station, d_range, d_bearing)
@@ -182,15 +182,9 @@ pub fn first_is_on_radial(
     trailing_to_second: Ne,
     leading_to_second: Ne,
 ) -> bool {
-    let cos = |a: Ne, b: Ne| {
-        let l = (a[0] * a[0] + a[1] * a[1]).sqrt() * (b[0] * b[0] + b[1] * b[1]).sqrt();
-        if l == 0.0 {
-            1.0
-        } else {
-            (a[0] * b[0] + a[1] * b[1]) / l
-        }
-    };
-    cos(trailing_to_first, leading_to_first) >= cos(trailing_to_second, leading_to_second)
+    // The larger dot product of unit vectors is the smaller angle between them.
+    angle_between(trailing_to_first, leading_to_first)
+        <= angle_between(trailing_to_second, leading_to_second)
 }
 
 #[cfg(test)]
