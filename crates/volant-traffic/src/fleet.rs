@@ -895,7 +895,7 @@ impl Flying {
                 status,
                 nav,
                 navaid: believed.navaid,
-                fte_m: self.navigation.fte_offset_m(),
+                fte_m: self.navigation.fte_offset_m(self.guidance.mode()),
             }),
             Some(k) => Err(Halt::NotFinite {
                 column: COLUMNS[if k < 17 { k + 2 } else { k + 3 }],

@@ -162,8 +162,6 @@ struct Wander {
 pub struct Navigation {
     sensor: Sensor,
     fte: Option<Wander>,
-    /// Whether the last step was route following (the FTE acts only then).
-    following: bool,
 }
 
 impl Default for Navigation {
@@ -171,7 +169,6 @@ impl Default for Navigation {
         Self {
             sensor: Sensor::Perfect,
             fte: None,
-            following: false,
         }
     }
 }
@@ -244,11 +241,7 @@ impl Navigation {
                 rng,
             }
         });
-        Self {
-            sensor,
-            fte,
-            following: false,
-        }
+        Self { sensor, fte }
     }
 
     /// True for perfect navigation without FTE (nothing to step).
@@ -313,9 +306,8 @@ impl Navigation {
     /// The FTE's step (section 11.1): its offset and rate, or zeros when the guidance in
     /// `mode` is not following a route.
     fn wander(&mut self, models: &Models, mode: &Mode) -> [f64; 2] {
-        self.following = matches!(mode, Mode::Route { .. });
         match &mut self.fte {
-            Some(w) if self.following => {
+            Some(w) if matches!(mode, Mode::Route { .. }) => {
                 let m = models.fte.of(w.kind).expect("an FTE with a model");
                 let (w1, w2) = pair(&mut w.rng);
                 w.x = m.step(w.x, w1, w2);
@@ -325,10 +317,11 @@ impl Navigation {
         }
     }
 
-    /// The FTE offset steered to at the last step, m (positive right; 0 when none).
-    pub fn fte_offset_m(&self) -> f64 {
+    /// The FTE offset an aircraft whose guidance is in `mode` steers to, m (positive
+    /// right; 0 without FTE or when not following a route).
+    pub fn fte_offset_m(&self, mode: &Mode) -> f64 {
         match &self.fte {
-            Some(w) if self.following => w.x[0],
+            Some(w) if matches!(mode, Mode::Route { .. }) => w.x[0],
             _ => 0.0,
         }
     }
