@@ -2,7 +2,7 @@
 //! aircraft believes it is, and how its pilot or autopilot wanders about the route.
 //!
 //! - [`vor`]: VOR/DME stations, their biases and the position measured from one (section
-//!   9.1), and the choice of station (section 9.1.2, here in [`Navigation::advance`]).
+//!   9.1), and the choice of station (section 9.1.2, here in [`Navigation::step`]).
 //! - [`gps`]: the GPS error processes (section 9.2).
 //! - [`fte`]: the flight technical error (chapter 11).
 //!
